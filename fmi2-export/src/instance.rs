@@ -1,0 +1,203 @@
+//! One FMU instance: the model, where it is in the state machine, its clock and its logger.
+
+use crate::logger::{Category, Logger};
+use crate::model::{Fmi2Model, ModelError};
+use crate::state::State;
+use crate::types::Fmi2Status;
+use crate::vars::{Causality, ScalarType, VarSpec, Variability};
+
+/// The interface an instance was created for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interface {
+    /// Model Exchange.
+    ModelExchange,
+    /// Co-Simulation.
+    CoSimulation,
+}
+
+/// Tag in every instance, to reject pointers that are not instances of this model.
+pub(crate) const fn instance_tag(identifier: &str) -> u64 {
+    0x4649_4d32_494e_5354 ^ const_hash(identifier)
+}
+
+/// Tag in every saved state.
+pub(crate) const fn state_tag(identifier: &str) -> u64 {
+    0x4649_4d32_5354_4154 ^ const_hash(identifier)
+}
+
+const fn const_hash(s: &str) -> u64 {
+    let b = s.as_bytes();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut i = 0;
+    while i < b.len() {
+        h ^= b[i] as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        i += 1;
+    }
+    h
+}
+
+/// A failed call: its status and the reason to log.
+#[derive(Debug)]
+pub struct Failure {
+    /// `fmi2Warning`, `fmi2Discard`, `fmi2Error` or `fmi2Fatal`.
+    pub status: Fmi2Status,
+    /// Why.
+    pub message: String,
+}
+
+impl Failure {
+    /// An `fmi2Error`.
+    pub fn error(message: impl Into<String>) -> Self {
+        Failure {
+            status: Fmi2Status::Error,
+            message: message.into(),
+        }
+    }
+}
+
+impl From<ModelError> for Failure {
+    fn from(e: ModelError) -> Self {
+        match e {
+            ModelError::Discard(message) => Failure {
+                status: Fmi2Status::Discard,
+                message,
+            },
+            ModelError::Error(message) => Failure {
+                status: Fmi2Status::Error,
+                message,
+            },
+        }
+    }
+}
+
+/// Result of the body of an API function.
+pub type CallResult<T = ()> = Result<T, Failure>;
+
+/// One instance (what `fmi2Component` points to).
+pub struct Instance<M: Fmi2Model> {
+    pub(crate) tag: u64,
+    /// The model.
+    pub model: M,
+    /// The interface of this instance.
+    pub interface: Interface,
+    /// State-machine state.
+    pub state: State,
+    /// Set when a panic was caught: the model may be inconsistent, only reset and free work.
+    pub poisoned: bool,
+    /// The logger.
+    pub logger: Logger,
+    /// The GUID of the interface.
+    pub guid: String,
+    /// Current time (communication point for CS, the time set for ME).
+    pub time: f64,
+    /// Start time of `fmi2SetupExperiment`.
+    pub start_time: f64,
+    /// Stop time of `fmi2SetupExperiment`, if defined.
+    pub stop_time: Option<f64>,
+    /// Set when a step was discarded: the slave cannot go on (`fmi2Terminated` status).
+    pub terminate_requested: bool,
+}
+
+impl<M: Fmi2Model> Instance<M> {
+    /// A new instance in state `instantiated`.
+    pub fn new(interface: Interface, logger: Logger, guid: String) -> Self {
+        Instance {
+            tag: instance_tag(M::INFO.model_identifier),
+            model: M::instantiate(),
+            interface,
+            state: State::Instantiated,
+            poisoned: false,
+            logger,
+            guid,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            terminate_requested: false,
+        }
+    }
+
+    /// Back to the state after `fmi2Instantiate` (`fmi2Reset`); the logger settings stay.
+    pub fn reset(&mut self) {
+        self.model = M::instantiate();
+        self.state = State::Instantiated;
+        self.poisoned = false;
+        self.time = 0.0;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.terminate_requested = false;
+    }
+
+    /// Logs an event message (category `logEvents`).
+    pub fn log_event(&self, message: &str) {
+        self.logger.log(Fmi2Status::Ok, Category::Events, message);
+    }
+
+    /// The variable of a value reference, checked against the expected type.
+    pub fn variable(&self, vr: u32, expected: &str) -> CallResult<&'static VarSpec> {
+        let spec = M::VARIABLES
+            .get(vr as usize)
+            .filter(|s| s.vr == vr)
+            .ok_or_else(|| Failure::error(format!("unknown value reference {vr}")))?;
+        if spec.ty.name() != expected {
+            return Err(Failure::error(format!(
+                "variable \"{}\" (value reference {vr}) is of type {}, not {expected}",
+                spec.name,
+                spec.ty.name()
+            )));
+        }
+        Ok(spec)
+    }
+
+    /// Whether the standard allows setting `spec` in the current state (FMI 2.0 sections 3.2.3
+    /// and 4.2.4): before and during initialization anything with a start value that is not a
+    /// constant; afterwards inputs and tunable parameters; in continuous-time mode only
+    /// continuous inputs.
+    pub fn check_settable(&self, spec: &VarSpec) -> CallResult {
+        let initial = spec.effective_initial();
+        let has_exact_or_approx = matches!(
+            initial,
+            Some(crate::vars::Initial::Exact | crate::vars::Initial::Approx)
+        );
+        let ok = match self.state {
+            State::Instantiated | State::InitializationMode => {
+                spec.variability != Variability::Constant && has_exact_or_approx
+            }
+            State::StepComplete | State::EventMode => {
+                spec.causality == Causality::Input
+                    || (spec.causality == Causality::Parameter
+                        && spec.variability == Variability::Tunable)
+            }
+            State::ContinuousTimeMode => {
+                spec.causality == Causality::Input && spec.variability == Variability::Continuous
+            }
+            _ => false,
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(Failure::error(format!(
+                "variable \"{}\" (causality {}, variability {}) cannot be set in state {}",
+                spec.name,
+                spec.causality.as_str(),
+                spec.variability.as_str(),
+                self.state.name()
+            )))
+        }
+    }
+
+    /// The number of continuous states.
+    pub fn n_states(&self) -> usize {
+        M::INFO.number_of_continuous_states
+    }
+}
+
+/// Whether a start value of the table is representable by the model getters (used by the
+/// testing helpers).
+pub fn start_as_f64(spec: &VarSpec) -> Option<f64> {
+    match spec.ty {
+        ScalarType::Real(s) => s,
+        ScalarType::Integer(s) => s.map(f64::from),
+        ScalarType::Boolean(s) => s.map(|b| if b { 1.0 } else { 0.0 }),
+    }
+}

@@ -1,0 +1,171 @@
+//! The trait a model implements to become an FMU. The model code has no FFI: it sees value
+//! references, plain Rust values and `Result`s; the layer does pointers, states and logging.
+
+use serde::{Serialize, de::DeserializeOwned};
+
+use crate::vars::VarSpec;
+
+/// What a model failed with. `Discard` means "this step (or this value) cannot be done, the
+/// instance is still sound"; `Error` means the instance cannot go on (only reset or free it).
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelError {
+    /// Leads to `fmi2Discard`.
+    Discard(String),
+    /// Leads to `fmi2Error`.
+    Error(String),
+}
+
+impl ModelError {
+    /// An `Error` with a message.
+    pub fn error(message: impl Into<String>) -> Self {
+        ModelError::Error(message.into())
+    }
+
+    /// A `Discard` with a message.
+    pub fn discard(message: impl Into<String>) -> Self {
+        ModelError::Discard(message.into())
+    }
+
+    /// The message.
+    pub fn message(&self) -> &str {
+        match self {
+            ModelError::Discard(m) | ModelError::Error(m) => m,
+        }
+    }
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.message())
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// Result of a model hook.
+pub type ModelResult<T = ()> = Result<T, ModelError>;
+
+/// Static facts about a model: they go into the modelDescription.xml and into the GUID.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelInfo {
+    /// `modelName`.
+    pub model_name: &'static str,
+    /// `modelIdentifier` of both interfaces; also the shared library's file name.
+    pub model_identifier: &'static str,
+    /// `description`.
+    pub description: &'static str,
+    /// `author`.
+    pub author: &'static str,
+    /// `version` of the model (not of FMI).
+    pub version: &'static str,
+    /// Whether the FMU offers Co-Simulation.
+    pub co_simulation: bool,
+    /// Whether the FMU offers Model Exchange.
+    pub model_exchange: bool,
+    /// Number of continuous states (Model Exchange).
+    pub number_of_continuous_states: usize,
+    /// `canHandleVariableCommunicationStepSize` (Co-Simulation).
+    pub can_handle_variable_communication_step_size: bool,
+    /// DefaultExperiment: start time, stop time, step size.
+    pub default_experiment: (f64, f64, f64),
+}
+
+/// A model that the layer can export. Value references are row positions of
+/// [`Fmi2Model::VARIABLES`]; the layer has checked type, causality, variability and the current
+/// state before any `get_*`/`set_*` hook is called, and checks Real values for finiteness on the
+/// way in and out.
+pub trait Fmi2Model: Sized + Clone + Send + Serialize + DeserializeOwned + 'static {
+    /// Static facts.
+    const INFO: ModelInfo;
+    /// The variable table (build it with [`variables!`](crate::variables)).
+    const VARIABLES: &'static [VarSpec];
+
+    /// A model with every variable at its start value.
+    fn instantiate() -> Self;
+
+    /// Reads a Real variable.
+    fn get_real(&mut self, vr: u32) -> ModelResult<f64>;
+    /// Writes a Real variable.
+    fn set_real(&mut self, vr: u32, value: f64) -> ModelResult;
+
+    /// Reads an Integer variable.
+    fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
+        Err(ModelError::error(format!(
+            "no Integer variable with value reference {vr}"
+        )))
+    }
+    /// Writes an Integer variable.
+    fn set_integer(&mut self, vr: u32, value: i32) -> ModelResult {
+        let _ = value;
+        Err(ModelError::error(format!(
+            "no Integer variable with value reference {vr}"
+        )))
+    }
+    /// Reads a Boolean variable.
+    fn get_boolean(&mut self, vr: u32) -> ModelResult<bool> {
+        Err(ModelError::error(format!(
+            "no Boolean variable with value reference {vr}"
+        )))
+    }
+    /// Writes a Boolean variable.
+    fn set_boolean(&mut self, vr: u32, value: bool) -> ModelResult {
+        let _ = value;
+        Err(ModelError::error(format!(
+            "no Boolean variable with value reference {vr}"
+        )))
+    }
+
+    /// Called by `fmi2EnterInitializationMode` with the start time of `fmi2SetupExperiment`.
+    fn enter_initialization(&mut self, start_time: f64) -> ModelResult {
+        let _ = start_time;
+        Ok(())
+    }
+
+    /// Called by `fmi2ExitInitializationMode`: check the parameters, compute the initial state.
+    fn exit_initialization(&mut self) -> ModelResult {
+        Ok(())
+    }
+
+    /// Co-Simulation: advance from `t` by `h > 0`.
+    fn do_step(&mut self, t: f64, h: f64) -> ModelResult {
+        let _ = (t, h);
+        Err(ModelError::error(
+            "this model does not implement Co-Simulation",
+        ))
+    }
+
+    /// Model Exchange: the independent variable.
+    fn set_time(&mut self, t: f64) {
+        let _ = t;
+    }
+
+    /// Model Exchange: writes the continuous states into `x` (length
+    /// [`ModelInfo::number_of_continuous_states`]).
+    fn continuous_states(&mut self, x: &mut [f64]) -> ModelResult {
+        let _ = x;
+        Err(ModelError::error("this model has no continuous states"))
+    }
+
+    /// Model Exchange: sets the continuous states.
+    fn set_continuous_states(&mut self, x: &[f64]) -> ModelResult {
+        let _ = x;
+        Err(ModelError::error("this model has no continuous states"))
+    }
+
+    /// Model Exchange: the state derivatives at the current time, states and inputs.
+    fn derivatives(&mut self, dx: &mut [f64]) -> ModelResult {
+        let _ = dx;
+        Err(ModelError::error("this model has no continuous states"))
+    }
+
+    /// Model Exchange: nominal values of the states (default 1).
+    fn nominals(&self, nominals: &mut [f64]) {
+        nominals.fill(1.0);
+    }
+
+    /// Checks a model restored from a serialized FMU state (after the layer has verified the
+    /// envelope and checksum); reject values no model of this kind could have.
+    fn check_restored(&self) -> ModelResult {
+        Ok(())
+    }
+}
