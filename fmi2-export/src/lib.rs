@@ -43,7 +43,7 @@ pub use vars::{Causality, Initial, ScalarType, VarSpec, Variability};
 macro_rules! export_fmi2 {
     ($model:ty) => {
         #[allow(clippy::missing_safety_doc)]
-        mod __fmi2_exports {
+        pub mod fmi2_abi {
             use super::*;
             use $crate::types::*;
             type M = $model;

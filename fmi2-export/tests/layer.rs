@@ -78,7 +78,7 @@ fn instance_in(log: &Log, fmu_type: Fmi2TypeRaw, target: State) -> Option<Fmi2Co
             }
         }
     }
-    log.lock().unwrap().clear();
+    log.clear();
     Some(c)
 }
 
@@ -263,7 +263,7 @@ fn every_function_in_every_state_follows_the_state_machine() {
                         "{} in {}: no state-machine message, log {:?}",
                         f.c_name(),
                         state.name(),
-                        log.lock().unwrap()
+                        log.entries()
                     );
                     forbidden_checked += 1;
                 } else {
@@ -272,7 +272,7 @@ fn every_function_in_every_state_follows_the_state_machine() {
                         "{} in {} refused wrongly: {:?}",
                         f.c_name(),
                         state.name(),
-                        log.lock().unwrap()
+                        log.entries()
                     );
                     if wrong_interface {
                         assert_eq!(status, Fmi2Status::Error);
@@ -452,7 +452,7 @@ fn null_pointers_unknown_references_and_bad_values_are_errors_with_messages() {
             assert!(
                 logged(&log, needle),
                 "expected {needle:?}, log {:?}",
-                log.lock().unwrap()
+                log.entries()
             );
             // After an error the instance is in the error state: stepping is refused ...
             assert_eq!(fmi2DoStep(c, 0.0, 0.1, 0), Fmi2Status::Error);
@@ -547,9 +547,7 @@ fn logging_categories_are_honoured() {
         fmi2ExitInitializationMode(c);
         assert!(logged(&log, "initialized, now in state stepComplete"));
         assert!(
-            log.lock()
-                .unwrap()
-                .iter()
+            log.entries().iter()
                 .all(|(_, cat, _)| cat == "logEvents")
         );
         // logCalls traces every call with its arguments.
@@ -564,9 +562,9 @@ fn logging_categories_are_honoured() {
             fmi2SetDebugLogging(c, FMI2_FALSE, 0, null()),
             Fmi2Status::Ok
         );
-        log.lock().unwrap().clear();
+        log.clear();
         fmi2GetReal(c, [1234].as_ptr(), 1, [0.0].as_mut_ptr());
-        let entries = log.lock().unwrap().clone();
+        let entries = log.entries();
         assert_eq!(entries.len(), 1);
         assert_eq!(entries[0].0, Fmi2Status::Error);
         assert_eq!(entries[0].1, "logStatusError");
@@ -576,11 +574,11 @@ fn logging_categories_are_honoured() {
             fmi2SetDebugLogging(c, FMI2_FALSE, 1, [c"logStatusError".as_ptr()].as_ptr()),
             Fmi2Status::Ok
         );
-        log.lock().unwrap().clear();
+        log.clear();
         fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
         fmi2EnterInitializationMode(c);
         fmi2GetReal(c, [1234].as_ptr(), 1, [0.0].as_mut_ptr());
-        assert!(log.lock().unwrap().is_empty());
+        assert!(log.entries().is_empty());
         fmi2FreeInstance(c);
     }
 }

@@ -2,8 +2,7 @@
 //! records messages. Shared by the layer's integration tests.
 #![allow(dead_code, unsafe_code)]
 
-use std::ffi::{CStr, CString, c_char, c_void};
-use std::sync::Mutex;
+use std::ffi::CString;
 
 use fmi2_export::types::*;
 use fmi2_export::{Causality, Fmi2Model, ModelError, ModelInfo, ModelResult, VarSpec, variables};
@@ -164,64 +163,14 @@ impl Fmi2Model for Lag {
 }
 
 fmi2_export::export_fmi2!(Lag);
-pub use __fmi2_exports::*;
+pub use fmi2_abi::*;
 
-/// The messages an instance logged: (status, category, message).
-pub type Log = Mutex<Vec<(Fmi2Status, String, String)>>;
-
-/// Logger with the fixed arguments of fmi2CallbackLogger plus the one `%s` argument the layer
-/// passes. (FMPy's ctypes logger is declared the same way, without the variadic part.)
-unsafe extern "C" fn record(
-    env: Fmi2ComponentEnvironment,
-    _name: Fmi2String,
-    status: Fmi2Status,
-    category: Fmi2String,
-    message: Fmi2String,
-    arg: *const c_char,
-) {
-    // SAFETY: env is the &Log given in `callbacks`, alive for the test; the strings are valid C
-    // strings from the layer, and the message format is always "%s" with `arg` its argument.
-    unsafe {
-        let log = &*(env as *const Log);
-        let category = CStr::from_ptr(category).to_string_lossy().into_owned();
-        assert_eq!(CStr::from_ptr(message).to_bytes(), b"%s");
-        let text = CStr::from_ptr(arg).to_string_lossy().into_owned();
-        log.lock().unwrap().push((status, category, text));
-    }
-}
+/// The messages an instance logged.
+pub type Log = fmi2_export::testing::LogRecorder;
 
 /// Callbacks that record into `log`.
 pub fn callbacks(log: &Log) -> Fmi2CallbackFunctions {
-    type Fixed = unsafe extern "C" fn(
-        Fmi2ComponentEnvironment,
-        Fmi2String,
-        Fmi2Status,
-        Fmi2String,
-        Fmi2String,
-        *const c_char,
-    );
-    let fixed: Fixed = record;
-    Fmi2CallbackFunctions {
-        // SAFETY: on the C ABIs of linux64 a variadic call with these arguments passes them
-        // exactly as a call of the fixed-argument function, the same reliance FMPy has.
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                Fixed,
-                unsafe extern "C" fn(
-                    Fmi2ComponentEnvironment,
-                    Fmi2String,
-                    Fmi2Status,
-                    Fmi2String,
-                    Fmi2String,
-                    ...
-                ),
-            >(fixed)
-        }),
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: log as *const Log as *mut c_void,
-    }
+    log.callbacks()
 }
 
 /// The GUID the layer expects.
@@ -249,17 +198,12 @@ pub fn instantiate(log: &Log, fmu_type: Fmi2TypeRaw, logging_on: bool) -> Fmi2Co
 
 /// Whether any logged message contains `needle`.
 pub fn logged(log: &Log, needle: &str) -> bool {
-    log.lock()
-        .unwrap()
-        .iter()
-        .any(|(_, _, m)| m.contains(needle))
+    log.contains(needle)
 }
 
 /// The last logged message.
 pub fn last(log: &Log) -> String {
-    log.lock()
-        .unwrap()
-        .last()
+    log.entries().last()
         .map(|(_, _, m)| m.clone())
         .unwrap_or_default()
 }

@@ -1,0 +1,198 @@
+//! The controller model behind the FMI layer.
+//!
+//! Timing (SPEC 4): `fmi2DoStep(t_k, h)` samples the inputs set since the last step, computes
+//! `U_k` and `tau_k` with the current integral `I_k`, makes them the outputs (held over
+//! `[t_k, t_k + h)`), then advances `I_{k+1} = I_k + h U_k`. In Initialization Mode the outputs
+//! are the law at the current inputs with `I = 0`; from `fmi2ExitInitializationMode` until the
+//! first step they hold the law at the inputs of that moment.
+//!
+//! Parameters are checked when they are set: a value the controller cannot use (alpha outside
+//! [0, 1], a negative gain, tau_max <= 0, an unknown mode or type reducer) is refused with an
+//! error naming the variable, and the previous value stays. Gains, `tau_max` and the PID gains
+//! are tunable between steps (the integrals are kept); `mode`, `alpha`, the centres and the
+//! type reducer shape the fuzzy core and are fixed after initialization.
+
+use fmi2_export::{Fmi2Model, ModelError, ModelInfo, ModelResult, VarSpec};
+use it2_fuzzy::controller::{
+    ControllerInputs, ControllerOutputs, ControllerParams, ControllerState, SampledController,
+};
+use serde::{Deserialize, Serialize};
+
+use crate::vars::Vr;
+
+/// The controller FMU's model: parameters, the last inputs, the sampled controller and the
+/// outputs it holds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Controller {
+    inputs: ControllerInputs,
+    core: SampledController,
+    /// The outputs held since the last step (or since initialization).
+    held: ControllerOutputs,
+    /// False until `fmi2ExitInitializationMode`: outputs follow the inputs (law at I = 0).
+    initialized: bool,
+}
+
+impl Controller {
+    /// The parameters in force.
+    pub fn params(&self) -> &ControllerParams {
+        self.core.params()
+    }
+
+    /// The sampled controller (for tests: the same code a direct-call loop uses).
+    pub fn core(&self) -> &SampledController {
+        &self.core
+    }
+
+    fn with_params(&mut self, change: impl FnOnce(&mut ControllerParams)) -> ModelResult {
+        let mut state: ControllerState = self.core.state().clone();
+        change(&mut state.params);
+        // Validation names the offending variable; nothing changes on error.
+        let core = SampledController::try_from(state).map_err(|e| ModelError::error(e.to_string()))?;
+        self.core = core;
+        Ok(())
+    }
+
+    fn outputs(&self) -> ModelResult<ControllerOutputs> {
+        if self.initialized {
+            Ok(self.held)
+        } else {
+            self.core
+                .evaluate(&self.inputs)
+                .map_err(|e| ModelError::error(e.to_string()))
+        }
+    }
+}
+
+fn vr(vr: u32) -> ModelResult<Vr> {
+    Vr::from_vr(vr).ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))
+}
+
+fn wrong_type(v: Vr) -> ModelError {
+    ModelError::error(format!("variable {} has another type", v.spec().name))
+}
+
+impl Fmi2Model for Controller {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "it2flc_controller",
+        model_identifier: "it2flc_controller",
+        description: "PID-type interval type-2 fuzzy logic controller for the three joints of a \
+                      Delta robot (Lu & Liu 2016), sampled with zero-order hold; plain PID mode",
+        author: "it2flc-delta project",
+        version: env!("CARGO_PKG_VERSION"),
+        co_simulation: true,
+        model_exchange: false,
+        number_of_continuous_states: 0,
+        can_handle_variable_communication_step_size: true,
+        default_experiment: (0.0, 4.0, 0.001),
+    };
+    const VARIABLES: &'static [VarSpec] = Vr::VARIABLES;
+
+    fn instantiate() -> Self {
+        Controller {
+            inputs: ControllerInputs::default(),
+            core: SampledController::default(),
+            held: ControllerOutputs::default(),
+            initialized: false,
+        }
+    }
+
+    fn get_real(&mut self, r: u32) -> ModelResult<f64> {
+        let v = vr(r)?;
+        let p = self.core.params();
+        let i = &self.inputs;
+        Ok(match v {
+            Vr::QRef1 | Vr::QRef2 | Vr::QRef3 => i.q_ref[v as usize - Vr::QRef1 as usize],
+            Vr::QdRef1 | Vr::QdRef2 | Vr::QdRef3 => i.qd_ref[v as usize - Vr::QdRef1 as usize],
+            Vr::Q1 | Vr::Q2 | Vr::Q3 => i.q[v as usize - Vr::Q1 as usize],
+            Vr::Qd1 | Vr::Qd2 | Vr::Qd3 => i.qd[v as usize - Vr::Qd1 as usize],
+            Vr::Tau1 | Vr::Tau2 | Vr::Tau3 => self.outputs()?.tau[v as usize - Vr::Tau1 as usize],
+            Vr::U1 | Vr::U2 | Vr::U3 => self.outputs()?.u[v as usize - Vr::U1 as usize],
+            Vr::Alpha => p.alpha,
+            Vr::Ku => p.ku,
+            Vr::Kp => p.kp,
+            Vr::Kd => p.kd,
+            Vr::Ki => p.ki,
+            Vr::Ka => p.ka,
+            Vr::C1 | Vr::C2 | Vr::C3 | Vr::C4 => p.centres[v as usize - Vr::C1 as usize],
+            Vr::TauMax => p.tau_max,
+            Vr::PidKp => p.pid_kp,
+            Vr::PidKi => p.pid_ki,
+            Vr::PidKd => p.pid_kd,
+            Vr::Mode | Vr::TypeReducer => return Err(wrong_type(v)),
+        })
+    }
+
+    fn set_real(&mut self, r: u32, x: f64) -> ModelResult {
+        let v = vr(r)?;
+        let i = &mut self.inputs;
+        match v {
+            Vr::QRef1 | Vr::QRef2 | Vr::QRef3 => i.q_ref[v as usize - Vr::QRef1 as usize] = x,
+            Vr::QdRef1 | Vr::QdRef2 | Vr::QdRef3 => i.qd_ref[v as usize - Vr::QdRef1 as usize] = x,
+            Vr::Q1 | Vr::Q2 | Vr::Q3 => i.q[v as usize - Vr::Q1 as usize] = x,
+            Vr::Qd1 | Vr::Qd2 | Vr::Qd3 => i.qd[v as usize - Vr::Qd1 as usize] = x,
+            Vr::Alpha => self.with_params(|p| p.alpha = x)?,
+            Vr::Ku => self.with_params(|p| p.ku = x)?,
+            Vr::Kp => self.with_params(|p| p.kp = x)?,
+            Vr::Kd => self.with_params(|p| p.kd = x)?,
+            Vr::Ki => self.with_params(|p| p.ki = x)?,
+            Vr::Ka => self.with_params(|p| p.ka = x)?,
+            Vr::C1 | Vr::C2 | Vr::C3 | Vr::C4 => {
+                self.with_params(|p| p.centres[v as usize - Vr::C1 as usize] = x)?
+            }
+            Vr::TauMax => self.with_params(|p| p.tau_max = x)?,
+            Vr::PidKp => self.with_params(|p| p.pid_kp = x)?,
+            Vr::PidKi => self.with_params(|p| p.pid_ki = x)?,
+            Vr::PidKd => self.with_params(|p| p.pid_kd = x)?,
+            Vr::Tau1 | Vr::Tau2 | Vr::Tau3 | Vr::U1 | Vr::U2 | Vr::U3 => {
+                return Err(ModelError::error("outputs cannot be set"));
+            }
+            Vr::Mode | Vr::TypeReducer => return Err(wrong_type(v)),
+        }
+        Ok(())
+    }
+
+    fn get_integer(&mut self, r: u32) -> ModelResult<i32> {
+        match vr(r)? {
+            Vr::Mode => Ok(self.core.params().mode),
+            Vr::TypeReducer => Ok(self.core.params().type_reducer),
+            v => Err(wrong_type(v)),
+        }
+    }
+
+    fn set_integer(&mut self, r: u32, x: i32) -> ModelResult {
+        match vr(r)? {
+            Vr::Mode => self.with_params(|p| p.mode = x),
+            Vr::TypeReducer => self.with_params(|p| p.type_reducer = x),
+            v => Err(wrong_type(v)),
+        }
+    }
+
+    fn exit_initialization(&mut self) -> ModelResult {
+        self.core.reset();
+        self.held = self
+            .core
+            .evaluate(&self.inputs)
+            .map_err(|e| ModelError::error(e.to_string()))?;
+        self.initialized = true;
+        Ok(())
+    }
+
+    fn do_step(&mut self, _t: f64, h: f64) -> ModelResult {
+        self.held = self
+            .core
+            .sample(&self.inputs, h)
+            .map_err(|e| ModelError::error(e.to_string()))?;
+        Ok(())
+    }
+
+    fn check_restored(&self) -> ModelResult {
+        // Deserializing the SampledController already validated its parameters.
+        let finite = self.core.integral().iter().all(|x| x.is_finite())
+            && self.held.tau.iter().chain(&self.held.u).all(|x| x.is_finite());
+        if finite {
+            Ok(())
+        } else {
+            Err(ModelError::error("non-finite integral or output"))
+        }
+    }
+}

@@ -1,0 +1,65 @@
+//! `fmu-pack [--only MODEL_IDENTIFIER] [OUT_DIR]`: builds the FMU crates in release and writes
+//! `<modelIdentifier>.fmu` for each into OUT_DIR (default: `target/fmu`).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+fn usage() -> String {
+    format!(
+        "usage: fmu-pack [--only MODEL_IDENTIFIER] [OUT_DIR]\n\nBuilds the FMU crates in release \
+         and writes <modelIdentifier>.fmu into OUT_DIR (default {}).\nFMUs: {}",
+        fmu_pack::default_fmu_dir().display(),
+        fmu_pack::FMUS
+            .iter()
+            .map(|f| format!("{} (crate {})", f.model_identifier, f.package))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
+
+fn main() -> ExitCode {
+    let mut args = std::env::args().skip(1);
+    let mut only: Option<String> = None;
+    let mut out_dir: Option<PathBuf> = None;
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "-h" | "--help" => {
+                println!("{}", usage());
+                return ExitCode::SUCCESS;
+            }
+            "--only" => only = args.next(),
+            _ if out_dir.is_none() && !a.starts_with('-') => out_dir = Some(PathBuf::from(a)),
+            _ => {
+                eprintln!("fmu-pack: unexpected argument {a:?}\n\n{}", usage());
+                return ExitCode::FAILURE;
+            }
+        }
+    }
+    let out_dir = out_dir.unwrap_or_else(fmu_pack::default_fmu_dir);
+    let fmus: Vec<fmu_pack::FmuCrate> = fmu_pack::FMUS
+        .iter()
+        .filter(|f| only.as_deref().is_none_or(|id| id == f.model_identifier))
+        .copied()
+        .collect();
+    if fmus.is_empty() {
+        eprintln!("fmu-pack: no FMU named {only:?}\n\n{}", usage());
+        return ExitCode::FAILURE;
+    }
+    let result = fmu_pack::build(&fmus).and_then(|()| {
+        fmus.iter()
+            .map(|f| fmu_pack::pack(f, &out_dir))
+            .collect::<Result<Vec<_>, _>>()
+    });
+    match result {
+        Ok(paths) => {
+            for p in paths {
+                println!("{}", p.display());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("fmu-pack: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,92 @@
+"""Shared fixtures: the packed FMUs of this project (FMU_DIR, default target/fmu).
+
+A missing FMU is a failure, never a skip: run `scripts/test.sh`, which packs them first.
+"""
+import os
+import pathlib
+
+import pytest
+from fmpy import extract, read_model_description
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+FMU_DIR = pathlib.Path(os.environ.get("FMU_DIR", ROOT / "target" / "fmu"))
+
+#: modelIdentifier of every FMU this project ships.
+FMU_IDS = ["it2flc_controller", "delta_robot"]
+
+
+def fmu_path(model_identifier: str) -> pathlib.Path:
+    path = FMU_DIR / f"{model_identifier}.fmu"
+    if not path.is_file():
+        pytest.fail(f"{path} is missing: run scripts/test.sh (or `cargo run --release -p fmu-pack`) first")
+    return path
+
+
+@pytest.fixture(scope="session")
+def controller_fmu() -> pathlib.Path:
+    return fmu_path("it2flc_controller")
+
+
+@pytest.fixture(scope="session")
+def plant_fmu() -> pathlib.Path:
+    return fmu_path("delta_robot")
+
+
+class Slave:
+    """A thin helper over fmpy's FMU2Slave that addresses variables by name."""
+
+    def __init__(self, path, instance_name="instance", logger=None):
+        from fmpy.fmi2 import FMU2Slave
+
+        self.md = read_model_description(str(path))
+        self.unzipdir = extract(str(path))
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.type = {v.name: v.type for v in self.md.modelVariables}
+        self.fmu = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=self.unzipdir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=instance_name,
+        )
+        self.messages = []
+
+        def log(component_environment, instance_name, status, category, message):
+            self.messages.append((status, category.decode(), message.decode()))
+
+        self.fmu.instantiate(loggingOn=False, callbacks=None if logger is False else self._callbacks(log))
+
+    @staticmethod
+    def _callbacks(log):
+        from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, \
+            fmi2CallbackFreeMemoryTYPE, calloc, free
+
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = fmi2CallbackLoggerTYPE(log)
+        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        return callbacks
+
+    def set(self, **values):
+        for name, value in values.items():
+            if self.type[name] == "Integer":
+                self.fmu.setInteger([self.vr[name]], [int(value)])
+            elif self.type[name] == "Boolean":
+                self.fmu.setBoolean([self.vr[name]], [bool(value)])
+            else:
+                self.fmu.setReal([self.vr[name]], [float(value)])
+
+    def get(self, *names):
+        return [self.fmu.getReal([self.vr[n]])[0] for n in names]
+
+    def init(self, start_time=0.0, **parameters):
+        self.fmu.setupExperiment(startTime=start_time)
+        self.set(**parameters)
+        self.fmu.enterInitializationMode()
+        self.fmu.exitInitializationMode()
+
+    def close(self):
+        try:
+            self.fmu.terminate()
+        except Exception:
+            pass
+        self.fmu.freeInstance()
