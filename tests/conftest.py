@@ -60,10 +60,15 @@ class Slave:
         from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, \
             fmi2CallbackFreeMemoryTYPE, calloc, free
 
+        from ctypes import byref
+        from fmpy.logging import addLoggerProxy
+
         callbacks = fmi2CallbackFunctions()
         callbacks.logger = fmi2CallbackLoggerTYPE(log)
         callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        # fmpy's C proxy formats the printf-style message before it reaches Python.
+        addLoggerProxy(byref(callbacks))
         return callbacks
 
     def set(self, **values):
