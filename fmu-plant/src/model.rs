@@ -1,0 +1,189 @@
+//! The plant model behind the FMI layer.
+//!
+//! - Before `fmi2ExitInitializationMode` the state is `(q0, qd0)` from the parameters; leaving
+//!   initialization validates the parameters (every reason names the parameter: non-positive
+//!   lengths or masses, rods too short to reach, ...) and the initial state (inside the
+//!   workspace, not singular), else `fmi2Error`.
+//! - Co-Simulation: `fmi2DoStep(t, h)` holds `tau` over the step and integrates with
+//!   `ceil(h / h_max)` RK4 sub-steps ([`delta::Plant::do_step`]).
+//! - Model Exchange: states `[q_1, q_2, q_3, qd_1, qd_2, qd_3]`, derivatives from the forward
+//!   dynamics at the current state and torque.
+//! - A state that leaves the workspace or reaches a singularity is an `fmi2Error` whose message
+//!   names it; outputs are never NaN, and a failed step leaves the state as it was.
+
+use delta::{Plant, PlantState, RobotParams};
+use fmi2_export::{Fmi2Model, ModelError, ModelInfo, ModelResult, VarSpec};
+use serde::{Deserialize, Serialize};
+
+use crate::vars::{FIRST_ROBOT_PARAM, Vr};
+
+/// The plant FMU's model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DeltaRobot {
+    plant: Plant,
+    q0: [f64; 3],
+    qd0: [f64; 3],
+    tau: [f64; 3],
+    initialized: bool,
+}
+
+fn err(e: impl std::fmt::Display) -> ModelError {
+    ModelError::error(e.to_string())
+}
+
+impl DeltaRobot {
+    /// The simulation core (for tests: the same code a direct-call loop uses).
+    pub fn plant(&self) -> &Plant {
+        &self.plant
+    }
+
+    fn platform(&self, axis: usize) -> ModelResult<f64> {
+        self.plant.platform_position().map(|x| x[axis]).map_err(err)
+    }
+
+    fn robot_param_name(v: Vr) -> &'static str {
+        RobotParams::NAMES[v as usize - FIRST_ROBOT_PARAM as usize]
+    }
+}
+
+impl Fmi2Model for DeltaRobot {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "delta_robot",
+        model_identifier: "delta_robot",
+        description: "Delta parallel robot: Codourey's lumped-mass rigid-body dynamics with viscous \
+                      and Coulomb friction (Lu & Liu 2016, Eq. 1-7); joint torques in, joint \
+                      angles, rates and platform position out",
+        author: "it2flc-delta project",
+        version: env!("CARGO_PKG_VERSION"),
+        co_simulation: true,
+        model_exchange: true,
+        number_of_continuous_states: 6,
+        can_handle_variable_communication_step_size: true,
+        default_experiment: (0.0, 4.0, 0.001),
+    };
+    const VARIABLES: &'static [VarSpec] = Vr::VARIABLES;
+
+    fn instantiate() -> Self {
+        DeltaRobot {
+            plant: Plant::default(),
+            q0: [delta::DEFAULT_Q0; 3],
+            qd0: [0.0; 3],
+            tau: [0.0; 3],
+            initialized: false,
+        }
+    }
+
+    fn get_real(&mut self, r: u32) -> ModelResult<f64> {
+        let v = Vr::from_vr(r).ok_or_else(|| err(format!("unknown value reference {r}")))?;
+        let s = &self.plant.state;
+        Ok(match v {
+            Vr::Tau1 | Vr::Tau2 | Vr::Tau3 => self.tau[v as usize - Vr::Tau1 as usize],
+            Vr::Q1 | Vr::Q2 | Vr::Q3 => s.q[v as usize - Vr::Q1 as usize],
+            Vr::Qd1 | Vr::Qd2 | Vr::Qd3 => s.qd[v as usize - Vr::Qd1 as usize],
+            Vr::X | Vr::Y | Vr::Z => self.platform(v as usize - Vr::X as usize)?,
+            Vr::DerQ1 | Vr::DerQ2 | Vr::DerQ3 => s.qd[v as usize - Vr::DerQ1 as usize],
+            Vr::DerQd1 | Vr::DerQd2 | Vr::DerQd3 => {
+                let dx = self.plant.derivatives(s, self.tau).map_err(err)?;
+                dx[3 + v as usize - Vr::DerQd1 as usize]
+            }
+            Vr::Q01 | Vr::Q02 | Vr::Q03 => self.q0[v as usize - Vr::Q01 as usize],
+            Vr::Qd01 | Vr::Qd02 | Vr::Qd03 => self.qd0[v as usize - Vr::Qd01 as usize],
+            Vr::HMax => self.plant.h_max,
+            _ => self
+                .plant
+                .params
+                .get(Self::robot_param_name(v))
+                .ok_or_else(|| err("unknown robot parameter"))?,
+        })
+    }
+
+    fn set_real(&mut self, r: u32, x: f64) -> ModelResult {
+        let v = Vr::from_vr(r).ok_or_else(|| err(format!("unknown value reference {r}")))?;
+        match v {
+            Vr::Tau1 | Vr::Tau2 | Vr::Tau3 => self.tau[v as usize - Vr::Tau1 as usize] = x,
+            Vr::Q01 | Vr::Q02 | Vr::Q03 => {
+                self.q0[v as usize - Vr::Q01 as usize] = x;
+                self.plant.state.q = self.q0;
+            }
+            Vr::Qd01 | Vr::Qd02 | Vr::Qd03 => {
+                self.qd0[v as usize - Vr::Qd01 as usize] = x;
+                self.plant.state.qd = self.qd0;
+            }
+            Vr::HMax => {
+                if !(x > 0.0) {
+                    return Err(err(format!("h_max = {x} s must be positive")));
+                }
+                self.plant.h_max = x;
+            }
+            Vr::Q1 | Vr::Q2 | Vr::Q3 | Vr::Qd1 | Vr::Qd2 | Vr::Qd3 | Vr::X | Vr::Y | Vr::Z => {
+                return Err(err("outputs are computed; set q0_i / qd0_i instead"));
+            }
+            Vr::DerQ1 | Vr::DerQ2 | Vr::DerQ3 | Vr::DerQd1 | Vr::DerQd2 | Vr::DerQd3 => {
+                return Err(err("derivatives are computed"));
+            }
+            _ => {
+                // Robot parameters are checked together when initialization ends: single
+                // values may pass through combinations that make no robot on the way.
+                let name = Self::robot_param_name(v);
+                self.plant.params.set(name, x).map_err(err)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self) -> ModelResult {
+        let state = PlantState {
+            q: self.q0,
+            qd: self.qd0,
+        };
+        self.plant = Plant::new(self.plant.params, state, self.plant.h_max).map_err(|e| {
+            err(format!("the parameters or the initial state (q0_i, qd0_i) make no valid robot: {e}"))
+        })?;
+        self.initialized = true;
+        Ok(())
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> ModelResult {
+        self.plant
+            .do_step(self.tau, h)
+            .map_err(|e| err(format!("step from t = {t} s failed: {e}")))
+    }
+
+    fn continuous_states(&mut self, x: &mut [f64]) -> ModelResult {
+        x.copy_from_slice(&self.plant.state.to_array());
+        Ok(())
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> ModelResult {
+        let mut a = [0.0; 6];
+        a.copy_from_slice(x);
+        let state = PlantState::from_array(a);
+        self.plant.check_state(&state).map_err(err)?;
+        self.plant.state = state;
+        Ok(())
+    }
+
+    fn derivatives(&mut self, dx: &mut [f64]) -> ModelResult {
+        let d = self
+            .plant
+            .derivatives(&self.plant.state, self.tau)
+            .map_err(err)?;
+        dx.copy_from_slice(&d);
+        Ok(())
+    }
+
+    fn nominals(&self, nominals: &mut [f64]) {
+        nominals.fill(1.0);
+    }
+
+    fn check_restored(&self) -> ModelResult {
+        self.plant.params.validate().map_err(err)?;
+        if !(self.plant.h_max > 0.0) || !self.tau.iter().all(|t| t.is_finite()) {
+            return Err(err("invalid h_max or torque"));
+        }
+        if self.initialized {
+            self.plant.check_state(&self.plant.state).map_err(err)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,100 @@
+//! The variable table of the plant FMU: the single source of truth of
+//! `modelDescription/delta_robot.xml` (a test renders and compares it).
+
+use fmi2_export::{Causality, VarSpec, variables};
+
+const PAR: Causality = Causality::Parameter;
+
+const fn torque(name: &'static str, description: &'static str) -> VarSpec {
+    VarSpec::real(name, Causality::Input).start(0.0).unit("N.m").description(description)
+}
+
+/// A state that is also an output: no direct dependency on any input (ModelStructure
+/// `dependencies=""`, as the Reference FMUs write states), its initial value from a parameter.
+const fn state(name: &'static str, unit: &'static str, from: &'static [&'static str], description: &'static str) -> VarSpec {
+    VarSpec::real(name, Causality::Output)
+        .unit(unit)
+        .description(description)
+        .depends_on(&[])
+        .initial_depends_on(from)
+}
+
+const fn position(name: &'static str, description: &'static str) -> VarSpec {
+    VarSpec::real(name, Causality::Output)
+        .unit("m")
+        .description(description)
+        .depends_on(&["q_1", "q_2", "q_3"])
+}
+
+const ALL_KNOWNS: &[&str] = &["q_1", "q_2", "q_3", "qd_1", "qd_2", "qd_3", "tau_1", "tau_2", "tau_3"];
+
+const fn der_q(name: &'static str, of: &'static str, rate: &'static [&'static str]) -> VarSpec {
+    VarSpec::real(name, Causality::Local)
+        .unit("rad/s")
+        .derivative_of(of)
+        .depends_on(rate)
+        .description("joint rate (derivative of the joint angle)")
+}
+
+const fn der_qd(name: &'static str, of: &'static str) -> VarSpec {
+    VarSpec::real(name, Causality::Local)
+        .unit("rad/s2")
+        .derivative_of(of)
+        .depends_on(ALL_KNOWNS)
+        .description("joint acceleration from the forward dynamics (Eq. 1)")
+}
+
+const fn param(name: &'static str, start: f64, unit: &'static str, description: &'static str) -> VarSpec {
+    VarSpec::real(name, PAR).start(start).unit(unit).description(description)
+}
+
+variables! {
+    /// Value references of the plant FMU.
+    pub enum Vr {
+        Tau1 => torque("tau_1", "joint torque 1 (joint side)"),
+        Tau2 => torque("tau_2", "joint torque 2 (joint side)"),
+        Tau3 => torque("tau_3", "joint torque 3 (joint side)"),
+        Q1 => state("q_1", "rad", &["q0_1"], "joint angle 1, below the base plane positive"),
+        Q2 => state("q_2", "rad", &["q0_2"], "joint angle 2"),
+        Q3 => state("q_3", "rad", &["q0_3"], "joint angle 3"),
+        Qd1 => state("qd_1", "rad/s", &["qd0_1"], "joint rate 1"),
+        Qd2 => state("qd_2", "rad/s", &["qd0_2"], "joint rate 2"),
+        Qd3 => state("qd_3", "rad/s", &["qd0_3"], "joint rate 3"),
+        X => position("x", "platform centre x (forward kinematics)"),
+        Y => position("y", "platform centre y"),
+        Z => position("z", "platform centre z (below the base: negative)"),
+        DerQ1 => der_q("der(q_1)", "q_1", &["qd_1"]),
+        DerQ2 => der_q("der(q_2)", "q_2", &["qd_2"]),
+        DerQ3 => der_q("der(q_3)", "q_3", &["qd_3"]),
+        DerQd1 => der_qd("der(qd_1)", "qd_1"),
+        DerQd2 => der_qd("der(qd_2)", "qd_2"),
+        DerQd3 => der_qd("der(qd_3)", "qd_3"),
+        RBase => param("R_base", 0.200, "m", "base radius, centre to shoulder axis"),
+        RPlatform => param("r_platform", 0.045, "m", "platform radius, centre to rod joint"),
+        LArm => param("l_arm", 0.350, "m", "active arm length"),
+        LRod => param("l_rod", 0.750, "m", "passive rod length"),
+        MArm => param("m_arm", 0.80, "kg", "one active arm"),
+        LArmCom => param("l_arm_com", 0.15, "m", "arm centre of mass from the joint axis"),
+        IArm => param("I_arm", 0.026, "kg.m2", "arm about the joint axis"),
+        IMotor => param("I_motor", 0.036, "kg.m2", "rotor and reducer reflected to the joint"),
+        MRod => param("m_rod", 0.100, "kg", "one of the six rods"),
+        RodLumpElbow => param("rod_lump_elbow", 0.5, "1", "share of each rod's mass lumped at the elbow"),
+        MPlatform => param("m_platform", 0.50, "kg", "travelling plate and gripper"),
+        MPayload => param("m_payload", 1.00, "kg", "payload"),
+        Fv => param("Fv", 0.25, "N.m.s/rad", "viscous friction per joint"),
+        Fc => param("Fc", 0.45, "N.m", "Coulomb friction per joint"),
+        EpsSgn => param("eps_sgn", 0.01, "rad/s", "width of the smoothed sign tanh(qd/eps_sgn); <= 0: pure sign"),
+        G => param("g", 9.81, "m/s2", "gravity, along -z"),
+        Q01 => param("q0_1", delta::DEFAULT_Q0, "rad", "initial angle of joint 1 (default: IK of (0, 0, -0.6769))"),
+        Q02 => param("q0_2", delta::DEFAULT_Q0, "rad", "initial angle of joint 2"),
+        Q03 => param("q0_3", delta::DEFAULT_Q0, "rad", "initial angle of joint 3"),
+        Qd01 => param("qd0_1", 0.0, "rad/s", "initial rate of joint 1"),
+        Qd02 => param("qd0_2", 0.0, "rad/s", "initial rate of joint 2"),
+        Qd03 => param("qd0_3", 0.0, "rad/s", "initial rate of joint 3"),
+        HMax => param("h_max", delta::DEFAULT_H_MAX, "s", "Co-Simulation: largest RK4 sub-step inside one communication step"),
+    }
+}
+
+/// The row of the first robot parameter (`R_base`); the 16 of the SPEC 2.2 table follow in
+/// [`delta::RobotParams::NAMES`] order.
+pub const FIRST_ROBOT_PARAM: Vr = Vr::RBase;

@@ -1,0 +1,31 @@
+//! The committed modelDescription/delta_robot.xml is the render of the variable table; the
+//! table agrees with the `delta` crate's parameter names, units and defaults (SPEC 2.2).
+
+use std::path::Path;
+
+use delta::RobotParams;
+use delta_robot::DeltaRobot;
+use delta_robot::vars::{FIRST_ROBOT_PARAM, Vr};
+use fmi2_export::ScalarType;
+
+#[test]
+fn committed_model_description_matches_the_variable_table() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/delta_robot.xml");
+    fmi2_export::testing::check_model_description::<DeltaRobot>(&path).unwrap();
+}
+
+#[test]
+fn start_values_are_those_of_the_table() {
+    fmi2_export::testing::check_start_values::<DeltaRobot>().unwrap();
+}
+
+#[test]
+fn robot_parameters_follow_the_spec_table() {
+    let defaults = RobotParams::default();
+    for (i, (name, unit)) in RobotParams::NAMES.iter().zip(RobotParams::UNITS).enumerate() {
+        let spec = Vr::VARIABLES[FIRST_ROBOT_PARAM as usize + i];
+        assert_eq!(spec.name, *name);
+        assert_eq!(spec.unit, Some(unit), "{name}");
+        assert_eq!(spec.ty, ScalarType::Real(defaults.get(name)), "{name}");
+    }
+}

@@ -1,0 +1,113 @@
+"""The packed plant FMU under fmpy: Co-Simulation (our RK4) against Model Exchange (fmpy's
+CVode at tight tolerances), and its refusals of bad input."""
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Model
+from fmpy import extract
+
+from conftest import Slave
+
+STATES = ["q_1", "q_2", "q_3", "qd_1", "qd_2", "qd_3"]
+
+
+def gravity_torque(plant_fmu):
+    """The torque that holds the robot at rest at q0 (qdd affine in tau: solve from four
+    derivative evaluations through Model Exchange)."""
+    md = read_model_description(str(plant_fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    fmu = FMU2Model(guid=md.guid, unzipDirectory=extract(str(plant_fmu)),
+                    modelIdentifier=md.modelExchange.modelIdentifier, instanceName="g")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    fmu.enterContinuousTimeMode()
+
+    from ctypes import c_double
+
+    def qdd(tau):
+        fmu.setReal([vr["tau_1"], vr["tau_2"], vr["tau_3"]], list(tau))
+        dx = (c_double * 6)()
+        fmu.getDerivatives(dx, 6)
+        return np.array(dx[3:])
+
+    base = qdd([0.0, 0.0, 0.0])
+    inv_a = np.column_stack([qdd(np.eye(3)[i]) - base for i in range(3)])
+    tau = np.linalg.solve(inv_a, -base)
+    assert np.allclose(qdd(tau), 0.0, atol=1e-9)
+    fmu.terminate()
+    fmu.freeInstance()
+    return tau
+
+
+def test_co_simulation_agrees_with_model_exchange_cvode(plant_fmu):
+    tau = gravity_torque(plant_fmu)
+    start = {"tau_1": tau[0] + 1.0, "tau_2": tau[1] - 0.6, "tau_3": tau[2],
+             "qd0_1": 0.2, "qd0_2": -0.1, "qd0_3": 0.05}
+    cs = simulate_fmu(str(plant_fmu), fmi_type="CoSimulation", stop_time=1.0, step_size=1e-3,
+                      output_interval=1e-3, start_values=start, output=STATES)
+    me = simulate_fmu(str(plant_fmu), fmi_type="ModelExchange", solver="CVode", stop_time=1.0,
+                      output_interval=1e-3, relative_tolerance=1e-11, start_values=start,
+                      output=STATES)
+    assert len(cs) == len(me)
+    assert np.allclose(cs["time"], me["time"])
+    worst = max(np.max(np.abs(cs[n] - me[n])) for n in ["q_1", "q_2", "q_3"])
+    print(f"CS (RK4, h_max default) vs ME (CVode rtol 1e-11): max |dq| = {worst:.3e} rad")
+    assert worst <= 1e-6, worst
+    # The run is not trivial: the joints move by a good fraction of a radian.
+    assert max(np.ptp(cs[n]) for n in ["q_1", "q_2", "q_3"]) > 0.05
+
+
+def test_unpowered_robot_stops_with_an_error_not_nan(plant_fmu):
+    s = Slave(plant_fmu)
+    s.init()
+    with pytest.raises(FMICallException):
+        for k in range(20000):
+            s.fmu.doStep(k * 1e-3, 1e-3)
+            assert all(np.isfinite(s.get(*STATES)))
+    assert any("workspace" in m or "singular" in m for _, _, m in s.messages), s.messages[-3:]
+    s.fmu.freeInstance()
+
+
+@pytest.mark.parametrize("name, value", [("m_arm", -1.0), ("l_rod", 0.05), ("l_arm", 0.0)])
+def test_parameters_that_make_no_robot_are_refused(plant_fmu, name, value):
+    s = Slave(plant_fmu)
+    s.fmu.setupExperiment(startTime=0)
+    s.set(**{name: value})
+    s.fmu.enterInitializationMode()
+    with pytest.raises(FMICallException):
+        s.fmu.exitInitializationMode()
+    assert any(name in m for _, _, m in s.messages), s.messages
+    s.fmu.freeInstance()
+
+
+def test_nan_torque_is_refused(plant_fmu):
+    s = Slave(plant_fmu)
+    s.init()
+    with pytest.raises(FMICallException):
+        s.set(tau_1=float("nan"))
+    assert any('"tau_1"' in m for _, _, m in s.messages)
+    s.fmu.freeInstance()
+
+
+def test_fmu_state_round_trip(plant_fmu):
+    tau = gravity_torque(plant_fmu)
+    s = Slave(plant_fmu)
+    s.init()
+    s.set(tau_1=tau[0] + 0.5, tau_2=tau[1], tau_3=tau[2])
+    for k in range(100):
+        s.fmu.doStep(k * 1e-3, 1e-3)
+    blob = s.fmu.serializeFMUstate(s.fmu.getFMUstate())
+
+    def run():
+        for k in range(100, 300):
+            s.fmu.doStep(k * 1e-3, 1e-3)
+        return s.get(*STATES)
+
+    first = run()
+    st = s.fmu.deSerializeFMUstate(blob)
+    s.fmu.setFMUstate(st)
+    assert run() == first
+    s.close()
