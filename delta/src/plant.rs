@@ -1,0 +1,332 @@
+//! The simulation core shared by the plant FMU and direct-call masters (SPEC 4).
+//!
+//! State `(q, qd)`; over one communication step `h` the joint torque `tau` is held constant and
+//! the state is integrated by `n = ceil(h / h_max - 1e-12)` equal classical RK4 sub-steps.
+//! Every stage is checked: a state that leaves the workspace, reaches a singularity or turns
+//! non-finite makes [`Plant::do_step`] fail with an error naming it, and leaves the state
+//! unchanged.
+
+use core::fmt;
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::dynamics::{Dynamics, DynamicsError};
+use crate::kinematics::{Kinematics, KinematicsError};
+use crate::params::{ParamError, RobotParams};
+
+/// Default internal step bound `h_max` (s): one RK4 sub-step per 1 ms communication step.
+///
+/// Measured (README, `tests/plant.rs`): over 1 s of a gravity-compensating torque plus a
+/// 1 N m, 1 Hz sinusoid per joint, held over 1 ms steps, the joint angles differ from an RK4
+/// reference at 1 us steps by at most 2.4e-9 rad and the rates by 6.6e-8 rad/s (error ~h^4:
+/// 1.6e-10 rad at 0.5 ms). One sub-step keeps `do_step` near 1 us.
+pub const DEFAULT_H_MAX: f64 = 1e-3;
+
+/// Default initial joint angle `q0_i` (rad): the inverse kinematics of the trajectory start
+/// (0, 0, -0.6769) m with the default geometry (SPEC 4).
+pub const DEFAULT_Q0: f64 = 0.312_066_628_811_653_6;
+
+/// Upper bound on the number of RK4 sub-steps of one [`Plant::do_step`].
+pub const MAX_SUB_STEPS: u64 = 1 << 32;
+
+/// The continuous state of the plant.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlantState {
+    /// Joint angles `q_1..3` (rad).
+    pub q: [f64; 3],
+    /// Joint rates `qd_1..3` (rad/s).
+    pub qd: [f64; 3],
+}
+
+impl Default for PlantState {
+    /// At rest at [`DEFAULT_Q0`] (the default trajectory start).
+    fn default() -> Self {
+        Self::at_rest([DEFAULT_Q0; 3])
+    }
+}
+
+impl PlantState {
+    /// At rest at `q`.
+    pub fn at_rest(q: [f64; 3]) -> Self {
+        Self { q, qd: [0.0; 3] }
+    }
+
+    /// `[q_1, q_2, q_3, qd_1, qd_2, qd_3]` (the Model Exchange state vector order).
+    pub fn to_array(&self) -> [f64; 6] {
+        let [a, b, c] = self.q;
+        let [d, e, f] = self.qd;
+        [a, b, c, d, e, f]
+    }
+
+    /// Inverse of [`PlantState::to_array`].
+    pub fn from_array(x: [f64; 6]) -> Self {
+        Self {
+            q: [x[0], x[1], x[2]],
+            qd: [x[3], x[4], x[5]],
+        }
+    }
+}
+
+/// Why a plant operation failed. No variant leaves NaN anywhere: on error the state is unchanged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PlantError {
+    /// The state at `q` (possibly an intermediate RK4 stage) is out of the workspace or singular.
+    Kinematics {
+        /// Joint angles where it happened (rad).
+        q: [f64; 3],
+        /// The kinematic reason.
+        source: KinematicsError,
+    },
+    /// The inertia matrix is not positive definite at `q`.
+    SingularInertia {
+        /// Joint angles (rad).
+        q: [f64; 3],
+    },
+    /// A non-finite input or state; `what` names it.
+    NonFinite {
+        /// `"tau"`, `"qd"`, `"qdd"`, `"q"` ...
+        what: &'static str,
+    },
+    /// Invalid communication step `h` or step bound `h_max`.
+    InvalidStep {
+        /// Communication step (s).
+        h: f64,
+        /// Internal step bound (s).
+        h_max: f64,
+    },
+    /// Invalid parameters.
+    Params(ParamError),
+}
+
+impl fmt::Display for PlantError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PlantError::Kinematics { q, source } => {
+                write!(
+                    f,
+                    "robot state left the workspace at q = {q:?} rad: {source}"
+                )
+            }
+            PlantError::SingularInertia { q } => write!(
+                f,
+                "inertia matrix A(q) is not positive definite at q = {q:?} rad"
+            ),
+            PlantError::NonFinite { what } => write!(f, "{what} is not finite"),
+            PlantError::InvalidStep { h, h_max } => write!(
+                f,
+                "invalid step: communication step h = {h} s must be finite and >= 0, h_max = \
+                 {h_max} s finite and > 0, and h / h_max <= {MAX_SUB_STEPS}"
+            ),
+            PlantError::Params(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for PlantError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            PlantError::Kinematics { source, .. } => Some(source),
+            PlantError::Params(e) => Some(e),
+            _ => None,
+        }
+    }
+}
+
+impl From<ParamError> for PlantError {
+    fn from(e: ParamError) -> Self {
+        PlantError::Params(e)
+    }
+}
+
+fn dyn_err(q: &Vector3<f64>, e: DynamicsError) -> PlantError {
+    let q = [q.x, q.y, q.z];
+    match e {
+        DynamicsError::Kinematics(source) => PlantError::Kinematics { q, source },
+        DynamicsError::SingularInertia { q } => PlantError::SingularInertia { q },
+        DynamicsError::NonFinite { what } => PlantError::NonFinite { what },
+    }
+}
+
+/// The Delta robot plant: parameters, state and the internal step bound.
+///
+/// The fields are public; after changing `params` call [`RobotParams::validate`] (the step
+/// functions do not re-validate, but still never produce NaN: a degenerate model fails with an
+/// error instead).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plant {
+    /// Robot parameters.
+    pub params: RobotParams,
+    /// Continuous state.
+    pub state: PlantState,
+    /// Internal RK4 step bound (s), the FMU parameter `h_max`.
+    pub h_max: f64,
+}
+
+impl Default for Plant {
+    /// Default parameters, at rest at the trajectory start, [`DEFAULT_H_MAX`].
+    fn default() -> Self {
+        Self {
+            params: RobotParams::default(),
+            state: PlantState::default(),
+            h_max: DEFAULT_H_MAX,
+        }
+    }
+}
+
+/// Number of equal sub-steps for a communication step `h`: `ceil(h / h_max - 1e-12)`, at least
+/// 1 for `h > 0`, 0 for `h = 0`.
+pub fn sub_steps(h: f64, h_max: f64) -> Result<u64, PlantError> {
+    if !(h.is_finite() && h >= 0.0 && h_max.is_finite() && h_max > 0.0) {
+        return Err(PlantError::InvalidStep { h, h_max });
+    }
+    if h == 0.0 {
+        return Ok(0);
+    }
+    let n = (h / h_max - 1e-12).ceil().max(1.0);
+    if n > MAX_SUB_STEPS as f64 {
+        return Err(PlantError::InvalidStep { h, h_max });
+    }
+    Ok(n as u64)
+}
+
+impl Plant {
+    /// A plant with validated parameters, `h_max` and initial state.
+    pub fn new(params: RobotParams, state: PlantState, h_max: f64) -> Result<Self, PlantError> {
+        params.validate()?;
+        sub_steps(h_max, h_max)?;
+        let plant = Self {
+            params,
+            state,
+            h_max,
+        };
+        plant.check_state(&plant.state)?;
+        Ok(plant)
+    }
+
+    /// The initial state at rest at the inverse kinematics of `x` (m).
+    pub fn state_at_rest_at(
+        params: &RobotParams,
+        x: [f64; 3],
+    ) -> Result<PlantState, KinematicsError> {
+        let q = Kinematics::new(params).inverse(&Vector3::from(x))?;
+        Ok(PlantState::at_rest([q.x, q.y, q.z]))
+    }
+
+    /// The lumped dynamic model of the current parameters.
+    #[inline]
+    pub fn dynamics(&self) -> Dynamics {
+        Dynamics::new(&self.params)
+    }
+
+    /// Checks that `state` is finite and a regular configuration.
+    pub fn check_state(&self, state: &PlantState) -> Result<(), PlantError> {
+        if !state.q.iter().all(|v| v.is_finite()) {
+            return Err(PlantError::NonFinite { what: "q" });
+        }
+        if !state.qd.iter().all(|v| v.is_finite()) {
+            return Err(PlantError::NonFinite { what: "qd" });
+        }
+        let q = Vector3::from(state.q);
+        Kinematics::new(&self.params)
+            .configuration(&q)
+            .map(|_| ())
+            .map_err(|source| PlantError::Kinematics { q: state.q, source })
+    }
+
+    /// Model Exchange derivatives `[qd, qdd]` at `state` with torque `tau` (N m).
+    pub fn derivatives(&self, state: &PlantState, tau: [f64; 3]) -> Result<[f64; 6], PlantError> {
+        let q = Vector3::from(state.q);
+        let qd = Vector3::from(state.qd);
+        if !q.iter().all(|v| v.is_finite()) {
+            return Err(PlantError::NonFinite { what: "q" });
+        }
+        let qdd = self
+            .dynamics()
+            .forward_dynamics(&q, &qd, &Vector3::from(tau))
+            .map_err(|e| dyn_err(&q, e))?;
+        Ok([qd.x, qd.y, qd.z, qdd.x, qdd.y, qdd.z])
+    }
+
+    /// Advances the state over one communication step `h` (s) with `tau` (N m) held constant:
+    /// `n = ceil(h / h_max - 1e-12)` classical RK4 sub-steps of `h / n`. `h = 0` is a no-op.
+    /// On error the state is left unchanged.
+    pub fn do_step(&mut self, tau: [f64; 3], h: f64) -> Result<(), PlantError> {
+        let n = sub_steps(h, self.h_max)?;
+        let tau = Vector3::from(tau);
+        if !tau.iter().all(|v| v.is_finite()) {
+            return Err(PlantError::NonFinite { what: "tau" });
+        }
+        if n == 0 {
+            return Ok(());
+        }
+        self.state = self.integrate(&self.state, h / n as f64, n, |_, _| tau)?;
+        Ok(())
+    }
+
+    /// Integrates `n` classical RK4 steps of `dt` from `state` with a torque law
+    /// `torque(q, qd)` evaluated at every stage (for [`Plant::do_step`] a constant), and returns
+    /// the checked final state. Pure: `self` is not modified.
+    pub fn integrate<F>(
+        &self,
+        state: &PlantState,
+        dt: f64,
+        n: u64,
+        torque: F,
+    ) -> Result<PlantState, PlantError>
+    where
+        F: Fn(&Vector3<f64>, &Vector3<f64>) -> Vector3<f64>,
+    {
+        let dynamics = self.dynamics();
+        let f = |q: &Vector3<f64>, qd: &Vector3<f64>| {
+            dynamics
+                .forward_dynamics(q, qd, &torque(q, qd))
+                .map_err(|e| dyn_err(q, e))
+        };
+        let half = 0.5 * dt;
+        let sixth = dt / 6.0;
+        let mut q = Vector3::from(state.q);
+        let mut qd = Vector3::from(state.qd);
+        for _ in 0..n {
+            let a1 = f(&q, &qd)?;
+            let q2 = q + qd * half;
+            let v2 = qd + a1 * half;
+            let a2 = f(&q2, &v2)?;
+            let q3 = q + v2 * half;
+            let v3 = qd + a2 * half;
+            let a3 = f(&q3, &v3)?;
+            let q4 = q + v3 * dt;
+            let v4 = qd + a3 * dt;
+            let a4 = f(&q4, &v4)?;
+            q += (qd + (v2 + v3) * 2.0 + v4) * sixth;
+            qd += (a1 + (a2 + a3) * 2.0 + a4) * sixth;
+        }
+        let new = PlantState {
+            q: [q.x, q.y, q.z],
+            qd: [qd.x, qd.y, qd.z],
+        };
+        self.check_state(&new)?;
+        Ok(new)
+    }
+
+    /// Platform centre `(x, y, z)` (m) by forward kinematics of the current state.
+    pub fn platform_position(&self) -> Result<[f64; 3], PlantError> {
+        let q = Vector3::from(self.state.q);
+        Kinematics::new(&self.params)
+            .forward(&q)
+            .map(|x| [x.x, x.y, x.z])
+            .map_err(|source| PlantError::Kinematics {
+                q: self.state.q,
+                source,
+            })
+    }
+
+    /// Total mechanical energy `T + V` (J) of the current state (see
+    /// [`Dynamics::energy`]).
+    pub fn energy(&self) -> Result<f64, PlantError> {
+        let q = Vector3::from(self.state.q);
+        self.dynamics()
+            .energy(&q, &Vector3::from(self.state.qd))
+            .map_err(|e| dyn_err(&q, e))
+    }
+}
