@@ -1,0 +1,544 @@
+//! The sampled three-joint controller: everything the controller FMU computes (SPEC 1, 4).
+//!
+//! Per joint, with `e = q_ref - q`, `ed = qd_ref - qd`:
+//!
+//! * mode 0, PID-type IT2 fuzzy: `E = clamp(Kp e, -1, 1)`, `Ed = clamp(Kd ed, -1, 1)`,
+//!   `U = FLC(E, Ed)`, `tau = clamp(Ku (Ka U + Ki I), -tau_max, tau_max)`, `I` the integral of
+//!   `U` over time (seconds);
+//! * mode 1, PID: `tau = clamp(pid_Kp e + pid_Ki I_e + pid_Kd ed, -tau_max, tau_max)`, `I_e` the
+//!   integral of `e`; the output `U` is 0 in this mode.
+//!
+//! Timing (SPEC 4, zero-order hold): [`SampledController::sample`] at `t_k` computes `U_k` and
+//! `tau_k` from the inputs and the current integral `I_k`, then advances
+//! `I_{k+1} = I_k + h U_k` (`I_0 = 0`; mode 1: `I_e,k+1 = I_e,k + h e_k`). No anti-windup.
+//! [`SampledController::evaluate`] computes the law without advancing (before the first sample
+//! this is the initialization-mode output at `I = 0`).
+
+use serde::{Deserialize, Serialize};
+
+use crate::flc::{FlcConfig, FlcError, It2Flc};
+use crate::reduce::TypeReducer;
+use crate::rules::TNorm;
+use crate::sets::DEFAULT_CENTRES;
+
+/// Controller mode (SPEC 4 parameter `mode`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum ControllerMode {
+    /// 0: PID-type IT2 fuzzy controller.
+    FuzzyPid,
+    /// 1: plain per-joint PID.
+    Pid,
+}
+
+impl ControllerMode {
+    /// SPEC integer code.
+    #[must_use]
+    pub const fn code(self) -> i32 {
+        match self {
+            Self::FuzzyPid => 0,
+            Self::Pid => 1,
+        }
+    }
+
+    /// Mode with SPEC code `code`.
+    #[must_use]
+    pub const fn from_code(code: i32) -> Option<Self> {
+        match code {
+            0 => Some(Self::FuzzyPid),
+            1 => Some(Self::Pid),
+            _ => None,
+        }
+    }
+}
+
+/// Integer code of [`ControllerMode::FuzzyPid`].
+pub const MODE_FUZZY_PID: i32 = 0;
+/// Integer code of [`ControllerMode::Pid`].
+pub const MODE_PID: i32 = 1;
+
+/// The controller FMU's parameters, field by field as the SPEC 4 variables (`mode`, `alpha`,
+/// `Ku`, `Kp`, `Kd`, `Ki`, `Ka`, `c_1..c_4`, `type_reducer`, `tau_max`, `pid_Kp`, `pid_Ki`,
+/// `pid_Kd`). `mode` and `type_reducer` keep the raw FMU Integer codes; [`Self::validate`]
+/// rejects unknown codes.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControllerParams {
+    /// `mode`: 0 PID-type IT2 fuzzy, 1 PID.
+    pub mode: i32,
+    /// `alpha`: blurring degree in `[0, 1]`.
+    pub alpha: f64,
+    /// `Ku`: output scaling factor (N m).
+    pub ku: f64,
+    /// `Kp`: error scaling factor (1/rad).
+    pub kp: f64,
+    /// `Kd`: error-rate scaling factor (s/rad).
+    pub kd: f64,
+    /// `Ki`: integral gain (1/s).
+    pub ki: f64,
+    /// `Ka`: proportional (PD) gain on `U`.
+    pub ka: f64,
+    /// `c_1..c_4`: centres of the consequent sets Y1..Y4.
+    pub centres: [f64; 4],
+    /// `type_reducer`: 0 KM, 1 EKM, 2 EIASC, 3 Nie-Tan.
+    pub type_reducer: i32,
+    /// `tau_max`: torque limit (N m), > 0.
+    pub tau_max: f64,
+    /// `pid_Kp` (N m/rad).
+    pub pid_kp: f64,
+    /// `pid_Ki` (N m/(rad s)).
+    pub pid_ki: f64,
+    /// `pid_Kd` (N m s/rad).
+    pub pid_kd: f64,
+}
+
+impl Default for ControllerParams {
+    /// SPEC 4 defaults: mode 0, alpha 0.5, Ku 44, Kp 10.2423, Kd 0.2419, Ki 0.3440,
+    /// Ka 0.7715, c = (-1, -1/3, 1/3, 1), type_reducer 0, tau_max 100, pid_Kp 2000,
+    /// pid_Ki 0, pid_Kd 60.
+    fn default() -> Self {
+        Self {
+            mode: MODE_FUZZY_PID,
+            alpha: 0.5,
+            ku: 44.0,
+            kp: 10.2423,
+            kd: 0.2419,
+            ki: 0.3440,
+            ka: 0.7715,
+            centres: DEFAULT_CENTRES,
+            type_reducer: TypeReducer::KarnikMendel.code(),
+            tau_max: 100.0,
+            pid_kp: 2000.0,
+            pid_ki: 0.0,
+            pid_kd: 60.0,
+        }
+    }
+}
+
+/// An invalid parameter: its SPEC variable name, value and the reason.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamError {
+    /// SPEC variable name, e.g. `"alpha"`, `"Ku"`, `"c_2"`, `"tau_max"`.
+    pub name: &'static str,
+    /// The rejected value.
+    pub value: f64,
+    /// Why it was rejected.
+    pub reason: &'static str,
+}
+
+impl core::fmt::Display for ParamError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(
+            f,
+            "invalid parameter {} = {}: {}",
+            self.name, self.value, self.reason
+        )
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+const CENTRE_NAMES: [&str; 4] = ["c_1", "c_2", "c_3", "c_4"];
+
+impl ControllerParams {
+    /// Check every parameter; the error names the first offending SPEC variable.
+    ///
+    /// Rejected: unknown `mode` or `type_reducer` codes, non-finite values, `alpha` outside
+    /// `[0, 1]`, negative gains (`Ku`, `Kp`, `Kd`, `Ki`, `Ka`, `pid_Kp`, `pid_Ki`, `pid_Kd`),
+    /// `tau_max <= 0`. Zero gains and equal centres are allowed.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let err = |name, value, reason| {
+            Err(ParamError {
+                name,
+                value,
+                reason,
+            })
+        };
+        if ControllerMode::from_code(self.mode).is_none() {
+            return err(
+                "mode",
+                f64::from(self.mode),
+                "unknown mode (0 IT2 fuzzy PID-type, 1 PID)",
+            );
+        }
+        if TypeReducer::from_code(self.type_reducer).is_none() {
+            return err(
+                "type_reducer",
+                f64::from(self.type_reducer),
+                "unknown type reducer (0 KM, 1 EKM, 2 EIASC, 3 Nie-Tan)",
+            );
+        }
+        if !self.alpha.is_finite() {
+            return err("alpha", self.alpha, "not finite");
+        }
+        if !(0.0..=1.0).contains(&self.alpha) {
+            return err(
+                "alpha",
+                self.alpha,
+                "the blurring degree must lie in [0, 1]",
+            );
+        }
+        let gains = [
+            ("Ku", self.ku),
+            ("Kp", self.kp),
+            ("Kd", self.kd),
+            ("Ki", self.ki),
+            ("Ka", self.ka),
+            ("pid_Kp", self.pid_kp),
+            ("pid_Ki", self.pid_ki),
+            ("pid_Kd", self.pid_kd),
+        ];
+        for (name, v) in gains {
+            if !v.is_finite() {
+                return err(name, v, "not finite");
+            }
+            if v < 0.0 {
+                return err(name, v, "gains must be non-negative");
+            }
+        }
+        for (name, &v) in CENTRE_NAMES.iter().zip(&self.centres) {
+            if !v.is_finite() {
+                return err(name, v, "not finite");
+            }
+        }
+        if !self.tau_max.is_finite() {
+            return err("tau_max", self.tau_max, "not finite");
+        }
+        if !(self.tau_max > 0.0) {
+            return err("tau_max", self.tau_max, "the torque limit must be positive");
+        }
+        Ok(())
+    }
+
+    /// The mode (`None` for an unknown code).
+    #[must_use]
+    pub fn mode(&self) -> Option<ControllerMode> {
+        ControllerMode::from_code(self.mode)
+    }
+
+    /// The type reducer (`None` for an unknown code).
+    #[must_use]
+    pub fn reducer(&self) -> Option<TypeReducer> {
+        TypeReducer::from_code(self.type_reducer)
+    }
+
+    /// The fuzzy core configuration (product t-norm, as the paper).
+    #[must_use]
+    pub fn flc_config(&self) -> FlcConfig {
+        FlcConfig {
+            alpha: self.alpha,
+            centres: self.centres,
+            reducer: self.reducer().unwrap_or_default(),
+            tnorm: TNorm::Product,
+        }
+    }
+}
+
+/// Controller inputs, per joint `i = 1..3` (array index `i - 1`): `q_ref_i`, `qd_ref_i`,
+/// `q_i`, `qd_i` (rad, rad/s). FMU inputs start at 0 (`Default`).
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+pub struct ControllerInputs {
+    /// `q_ref_1..3`.
+    pub q_ref: [f64; 3],
+    /// `qd_ref_1..3`.
+    pub qd_ref: [f64; 3],
+    /// `q_1..3`.
+    pub q: [f64; 3],
+    /// `qd_1..3`.
+    pub qd: [f64; 3],
+}
+
+const INPUT_NAMES: [[&str; 3]; 4] = [
+    ["q_ref_1", "q_ref_2", "q_ref_3"],
+    ["qd_ref_1", "qd_ref_2", "qd_ref_3"],
+    ["q_1", "q_2", "q_3"],
+    ["qd_1", "qd_2", "qd_3"],
+];
+const E_NAMES: [&str; 3] = ["e_1", "e_2", "e_3"];
+const ED_NAMES: [&str; 3] = ["ed_1", "ed_2", "ed_3"];
+const TAU_NAMES: [&str; 3] = ["tau_1", "tau_2", "tau_3"];
+
+impl ControllerInputs {
+    /// Error if any input is NaN or infinite, naming it (`q_ref_1`, `qd_2`, ...).
+    pub fn validate(&self) -> Result<(), ControllerError> {
+        for (names, values) in
+            INPUT_NAMES
+                .iter()
+                .zip([&self.q_ref, &self.qd_ref, &self.q, &self.qd])
+        {
+            for (name, &value) in names.iter().zip(values) {
+                if !value.is_finite() {
+                    return Err(ControllerError::NonFiniteInput { name, value });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Controller outputs: `tau_1..3` (N m) and the fuzzy core outputs `U_1..3` (0 in PID mode).
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+pub struct ControllerOutputs {
+    /// `tau_1..3`.
+    pub tau: [f64; 3],
+    /// `U_1..3`.
+    pub u: [f64; 3],
+}
+
+/// Why a controller evaluation failed (the state is left unchanged).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ControllerError {
+    /// An input is NaN or infinite.
+    NonFiniteInput {
+        /// SPEC variable name (`q_ref_1`, `qd_2`, ...).
+        name: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// The error `e_i = q_ref_i - q_i`, the rate error `ed_i`, or the torque `tau_i` is not
+    /// finite although the inputs are (overflow of huge inputs or a diverged integral).
+    Overflow {
+        /// `e_1`, `ed_2`, `tau_3`, ...
+        name: &'static str,
+    },
+    /// The communication step size `h` is not finite and positive.
+    InvalidStepSize {
+        /// The value.
+        h: f64,
+    },
+}
+
+impl core::fmt::Display for ControllerError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::NonFiniteInput { name, value } => {
+                write!(f, "input {name} = {value} is not finite")
+            }
+            Self::Overflow { name } => write!(f, "{name} overflows (is not finite)"),
+            Self::InvalidStepSize { h } => {
+                write!(
+                    f,
+                    "communication step size h = {h} must be finite and positive"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for ControllerError {}
+
+/// The serializable state of a [`SampledController`] (its serde representation).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControllerState {
+    /// Parameters.
+    pub params: ControllerParams,
+    /// `I_k` per joint: integral of `U` (mode 0).
+    pub integral_u: [f64; 3],
+    /// Integral of `e` per joint (mode 1).
+    pub integral_e: [f64; 3],
+    /// Number of samples taken since construction / reset (`k`).
+    pub steps: u64,
+    /// Outputs of the last sample (held until the next one); `None` before the first.
+    pub last_outputs: Option<ControllerOutputs>,
+}
+
+/// The three-joint sampled controller with zero-order hold (SPEC 4 timing).
+///
+/// Serialises as [`ControllerState`]; deserialising validates the parameters and rebuilds the
+/// fuzzy core, so a round trip gives an equal controller.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "ControllerState", into = "ControllerState")]
+pub struct SampledController {
+    state: ControllerState,
+    mode: ControllerMode,
+    flc: It2Flc,
+}
+
+impl TryFrom<ControllerState> for SampledController {
+    type Error = ParamError;
+
+    fn try_from(state: ControllerState) -> Result<Self, ParamError> {
+        let mut c = Self::new(state.params)?;
+        c.state = state;
+        Ok(c)
+    }
+}
+
+impl From<SampledController> for ControllerState {
+    fn from(c: SampledController) -> Self {
+        c.state
+    }
+}
+
+impl Default for SampledController {
+    fn default() -> Self {
+        match Self::new(ControllerParams::default()) {
+            Ok(c) => c,
+            Err(e) => unreachable!("default parameters are valid: {e}"),
+        }
+    }
+}
+
+impl SampledController {
+    /// Validate the parameters and build the controller with `I_0 = 0`.
+    pub fn new(params: ControllerParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        let mode = params.mode().ok_or(ParamError {
+            name: "mode",
+            value: f64::from(params.mode),
+            reason: "unknown mode",
+        })?;
+        let flc = It2Flc::new(params.flc_config()).map_err(|e| match e {
+            FlcError::Alpha(a) => ParamError {
+                name: "alpha",
+                value: a,
+                reason: "the blurring degree must lie in [0, 1]",
+            },
+            FlcError::Centre { index, value } => ParamError {
+                name: CENTRE_NAMES[index],
+                value,
+                reason: "not finite",
+            },
+            FlcError::Centroid { index, .. } => ParamError {
+                name: CENTRE_NAMES[index],
+                value: params.centres[index],
+                reason: "too large: the consequent set degenerates in floating point",
+            },
+        })?;
+        Ok(Self {
+            state: ControllerState {
+                params,
+                integral_u: [0.0; 3],
+                integral_e: [0.0; 3],
+                steps: 0,
+                last_outputs: None,
+            },
+            mode,
+            flc,
+        })
+    }
+
+    /// The parameters.
+    #[must_use]
+    pub fn params(&self) -> &ControllerParams {
+        &self.state.params
+    }
+
+    /// The full state (parameters, integrals, step count, last outputs).
+    #[must_use]
+    pub fn state(&self) -> &ControllerState {
+        &self.state
+    }
+
+    /// The fuzzy core (also built in PID mode).
+    #[must_use]
+    pub fn flc(&self) -> &It2Flc {
+        &self.flc
+    }
+
+    /// The integrals of the active mode: `I_k` (integral of `U`) in mode 0, the integral of
+    /// `e` in mode 1.
+    #[must_use]
+    pub fn integral(&self) -> [f64; 3] {
+        match self.mode {
+            ControllerMode::FuzzyPid => self.state.integral_u,
+            ControllerMode::Pid => self.state.integral_e,
+        }
+    }
+
+    /// Outputs of the last [`Self::sample`], `None` before the first one.
+    #[must_use]
+    pub fn last_outputs(&self) -> Option<ControllerOutputs> {
+        self.state.last_outputs
+    }
+
+    /// Number of samples since construction or [`Self::reset`].
+    #[must_use]
+    pub fn steps(&self) -> u64 {
+        self.state.steps
+    }
+
+    /// Back to `I_0 = 0`, no samples, parameters kept.
+    pub fn reset(&mut self) {
+        self.state.integral_u = [0.0; 3];
+        self.state.integral_e = [0.0; 3];
+        self.state.steps = 0;
+        self.state.last_outputs = None;
+    }
+
+    /// The control law at `inputs` with the current integrals, without advancing them.
+    /// Before the first sample (or after a reset) this is the initialization-mode output
+    /// (`I = 0`).
+    pub fn evaluate(
+        &self,
+        inputs: &ControllerInputs,
+    ) -> Result<ControllerOutputs, ControllerError> {
+        self.law(inputs).map(|(out, _)| out)
+    }
+
+    /// One sample at `t_k` with communication step `h` (SPEC 4): compute `U_k` and
+    /// `tau_k = clamp(Ku (Ka U_k + Ki I_k))` from `inputs` and `I_k`, then advance
+    /// `I_{k+1} = I_k + h U_k` (mode 1: `+ h e_k`). Returns the outputs to hold over
+    /// `[t_k, t_k + h)`. On error nothing changes.
+    pub fn sample(
+        &mut self,
+        inputs: &ControllerInputs,
+        h: f64,
+    ) -> Result<ControllerOutputs, ControllerError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(ControllerError::InvalidStepSize { h });
+        }
+        let (out, increments) = self.law(inputs)?;
+        let integral = match self.mode {
+            ControllerMode::FuzzyPid => &mut self.state.integral_u,
+            ControllerMode::Pid => &mut self.state.integral_e,
+        };
+        for (i, d) in integral.iter_mut().zip(increments) {
+            *i += h * d;
+        }
+        self.state.steps += 1;
+        self.state.last_outputs = Some(out);
+        Ok(out)
+    }
+
+    /// Outputs and the integrands (`U_k` in mode 0, `e_k` in mode 1).
+    fn law(
+        &self,
+        inputs: &ControllerInputs,
+    ) -> Result<(ControllerOutputs, [f64; 3]), ControllerError> {
+        inputs.validate()?;
+        let p = &self.state.params;
+        let mut out = ControllerOutputs::default();
+        let mut integrand = [0.0; 3];
+        for j in 0..3 {
+            let e = inputs.q_ref[j] - inputs.q[j];
+            let ed = inputs.qd_ref[j] - inputs.qd[j];
+            if !e.is_finite() {
+                return Err(ControllerError::Overflow { name: E_NAMES[j] });
+            }
+            if !ed.is_finite() {
+                return Err(ControllerError::Overflow { name: ED_NAMES[j] });
+            }
+            let (raw, u, w) = match self.mode {
+                ControllerMode::FuzzyPid => {
+                    // Kp, Kd finite and >= 0, e finite: the products are finite or +-inf,
+                    // never NaN, and the clamp maps them into [-1, 1].
+                    let big_e = (p.kp * e).clamp(-1.0, 1.0);
+                    let big_ed = (p.kd * ed).clamp(-1.0, 1.0);
+                    let u = self.flc.output(big_e, big_ed);
+                    (p.ku * (p.ka * u + p.ki * self.state.integral_u[j]), u, u)
+                }
+                ControllerMode::Pid => (
+                    p.pid_kp * e + p.pid_ki * self.state.integral_e[j] + p.pid_kd * ed,
+                    0.0,
+                    e,
+                ),
+            };
+            if raw.is_nan() {
+                return Err(ControllerError::Overflow { name: TAU_NAMES[j] });
+            }
+            out.tau[j] = raw.clamp(-p.tau_max, p.tau_max);
+            out.u[j] = u;
+            integrand[j] = w;
+        }
+        Ok((out, integrand))
+    }
+}
