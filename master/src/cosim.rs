@@ -1,0 +1,539 @@
+//! The master algorithm: a [`System`] resolves a [`SystemConfig`] once (archives loaded, names
+//! turned into value references, connections type-checked); a [`Runner`] owns one instance of
+//! every FMU (one runner per worker thread) and runs the loop, resetting the instances between
+//! runs.
+//!
+//! One communication step `t_k -> t_k + h` (k = 0..N-1):
+//! - Gauss-Seidel: FMU by FMU in the system's order: set its inputs from the newest values
+//!   (outputs already read in this step, else at `t_k`; the reference at `t_k`), `fmi2DoStep`,
+//!   read its outputs. With the controller first this is the SPEC's normative order.
+//! - Jacobi: every FMU's inputs from the values at `t_k`, then every FMU steps.
+//!
+//! Recording: row k holds `t_k`, the reference at `t_k`, the outputs of ordinary FMUs at `t_k`
+//! (as read before their step k), and the outputs of *sampled* FMUs (zero-order hold) from
+//! their doStep(t_k, h), which hold over `[t_k, t_k + h)`. The last row (k = N) samples the
+//! sampled FMUs once more at `t_N`, so that every row shows the law at its own time; that
+//! sample never acts on another FMU.
+
+use std::sync::Arc;
+
+use delta::{Kinematics, PaperTrajectory, RobotParams};
+
+use crate::error::{Error, Result};
+use crate::fmu::{FmuArchive, Slave, VarInfo, VarType};
+use crate::system::{Algorithm, SystemConfig};
+
+/// A reference signal of the built-in trajectory source.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RefSignal {
+    /// `q_ref_i` (index 0..3).
+    Q(usize),
+    /// `qd_ref_i`.
+    Qd(usize),
+}
+
+/// Where a value comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Source {
+    /// Output slot `slot` of FMU `fmu`.
+    Fmu {
+        /// FMU index.
+        fmu: usize,
+        /// Index into that FMU's read list.
+        slot: usize,
+    },
+    /// The reference trajectory.
+    Reference(RefSignal),
+}
+
+/// A parameter value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ParamValue {
+    /// Real
+    Real(f64),
+    /// Integer
+    Integer(i32),
+    /// Boolean
+    Boolean(bool),
+}
+
+/// A parameter resolved to its FMU and value reference (resolve once, set in every run).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ParamHandle {
+    fmu: usize,
+    vr: u32,
+    ty: VarType,
+}
+
+const GEOMETRY: [&str; 4] = ["R_base", "r_platform", "l_arm", "l_rod"];
+
+/// A resolved system, shared by all runners (`Send + Sync`).
+pub struct System {
+    config: SystemConfig,
+    fmus: Vec<Arc<FmuArchive>>,
+    sampled: Vec<bool>,
+    parameters: Vec<Vec<(ParamHandle, ParamValue)>>,
+    inputs: Vec<Vec<(u32, Source)>>,
+    reads: Vec<Vec<u32>>,
+    columns: Vec<String>,
+    record: Vec<Source>,
+    geometry_from: Option<(usize, [u32; 4])>,
+    uses_reference: bool,
+}
+
+impl std::fmt::Debug for System {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("System").field("fmus", &self.fmus).field("columns", &self.columns).finish()
+    }
+}
+
+fn parse_reference(name: &str) -> Option<RefSignal> {
+    let (kind, i) = name.rsplit_once('_')?;
+    let i: usize = i.parse().ok()?;
+    if !(1..=3).contains(&i) {
+        return None;
+    }
+    match kind {
+        "q_ref" => Some(RefSignal::Q(i - 1)),
+        "qd_ref" => Some(RefSignal::Qd(i - 1)),
+        _ => None,
+    }
+}
+
+impl System {
+    /// Loads every FMU of `config` and resolves names, types and connections.
+    pub fn new(config: SystemConfig) -> Result<Self> {
+        let origin = config.origin.label.clone();
+        let bad = |m: String| Error::config(&origin, m);
+        let mut fmus = Vec::new();
+        for f in &config.fmu {
+            fmus.push(Arc::new(FmuArchive::load(&f.name, &config.fmu_path(f))?));
+        }
+        let index_of = |name: &str| config.fmu.iter().position(|f| f.name == name);
+        let mut reads: Vec<Vec<u32>> = vec![Vec::new(); fmus.len()];
+        let mut slot_of = |fmu: usize, vr: u32| -> usize {
+            if let Some(p) = reads[fmu].iter().position(|&v| v == vr) {
+                p
+            } else {
+                reads[fmu].push(vr);
+                reads[fmu].len() - 1
+            }
+        };
+        // Resolves "fmu.var" (or "reference.signal") as a Real source.
+        let mut uses_reference = false;
+        let mut source = |text: &str, what: &str, slot_of: &mut dyn FnMut(usize, u32) -> usize| -> Result<Source> {
+            let (f, v) = text
+                .split_once('.')
+                .ok_or_else(|| bad(format!("{what} \"{text}\" is not of the form fmu.variable")))?;
+            if f == "reference" {
+                if config.reference.is_none() {
+                    return Err(bad(format!("{what} \"{text}\" uses the reference, but the system has no [reference]")));
+                }
+                uses_reference = true;
+                return parse_reference(v)
+                    .map(Source::Reference)
+                    .ok_or_else(|| bad(format!("{what} \"{text}\": the reference has q_ref_1..3 and qd_ref_1..3")));
+            }
+            let fi = index_of(f).ok_or_else(|| bad(format!("{what} \"{text}\": no FMU named \"{f}\"")))?;
+            let info = fmus[fi].var(v)?;
+            if info.ty != VarType::Real {
+                return Err(bad(format!("{what} \"{text}\" is of type {:?}; only Real values are exchanged and recorded", info.ty)));
+            }
+            Ok(Source::Fmu { fmu: fi, slot: slot_of(fi, info.vr) })
+        };
+        let mut inputs: Vec<Vec<(u32, Source)>> = vec![Vec::new(); fmus.len()];
+        for c in &config.connection {
+            let src = source(&c.from, "connection source", &mut slot_of)?;
+            if let Source::Fmu { fmu, .. } = src {
+                let name = c.from.split_once('.').map(|x| x.1).unwrap_or_default();
+                let info = fmus[fmu].var(name)?;
+                if info.causality != "output" {
+                    return Err(bad(format!("connection source \"{}\" is a {} variable, not an output", c.from, info.causality)));
+                }
+            }
+            let (f, v) = c
+                .to
+                .split_once('.')
+                .ok_or_else(|| bad(format!("connection destination \"{}\" is not of the form fmu.variable", c.to)))?;
+            let fi = index_of(f).ok_or_else(|| bad(format!("connection destination \"{}\": no FMU named \"{f}\"", c.to)))?;
+            let info: &VarInfo = fmus[fi].var(v)?;
+            if info.causality != "input" {
+                return Err(bad(format!("connection destination \"{}\" is a {} variable, not an input", c.to, info.causality)));
+            }
+            if info.ty != VarType::Real {
+                return Err(bad(format!(
+                    "connection \"{}\" -> \"{}\": the destination is of type {:?}, the source Real",
+                    c.from, c.to, info.ty
+                )));
+            }
+            if inputs[fi].iter().any(|(vr, _)| *vr == info.vr) {
+                return Err(bad(format!("input \"{}\" is connected twice", c.to)));
+            }
+            inputs[fi].push((info.vr, src));
+        }
+        let mut columns = Vec::new();
+        let mut record = Vec::new();
+        for r in &config.record {
+            record.push(source(&r.var, "recorded variable", &mut slot_of)?);
+            columns.push(r.column.clone().unwrap_or_else(|| r.var.clone()));
+        }
+        let mut parameters = Vec::new();
+        for (fi, f) in config.fmu.iter().enumerate() {
+            let mut list = Vec::new();
+            for (name, value) in &f.parameters {
+                let handle = resolve_parameter(&fmus, fi, name)?;
+                list.push((handle, convert(&origin, &f.name, name, handle.ty, value)?));
+            }
+            parameters.push(list);
+        }
+        let geometry_from = match config.reference.as_ref().and_then(|r| r.geometry_from.as_deref()) {
+            None => None,
+            Some(name) => {
+                let fi = index_of(name).ok_or_else(|| bad(format!("[reference] geometry_from: no FMU named \"{name}\"")))?;
+                let mut vrs = [0u32; 4];
+                for (slot, g) in vrs.iter_mut().zip(GEOMETRY) {
+                    *slot = fmus[fi].var(g)?.vr;
+                }
+                Some((fi, vrs))
+            }
+        };
+        let sampled = config.fmu.iter().map(|f| f.sampled).collect();
+        Ok(System {
+            config,
+            fmus,
+            sampled,
+            parameters,
+            inputs,
+            reads,
+            columns,
+            record,
+            geometry_from,
+            uses_reference,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &SystemConfig {
+        &self.config
+    }
+
+    /// Recorded column names (after `time`).
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    /// Index of a recorded column (0 is `time`).
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name).map(|i| i + 1)
+    }
+
+    /// Resolves `fmu.variable` to a parameter handle for [`Runner::run`].
+    pub fn parameter(&self, path: &str) -> Result<ParamHandle> {
+        let (f, v) = path
+            .split_once('.')
+            .ok_or_else(|| Error::config("parameter", format!("\"{path}\" is not of the form fmu.variable")))?;
+        let fi = self
+            .config
+            .fmu
+            .iter()
+            .position(|x| x.name == f)
+            .ok_or_else(|| Error::config("parameter", format!("no FMU named \"{f}\"")))?;
+        resolve_parameter(&self.fmus, fi, v)
+    }
+}
+
+fn resolve_parameter(fmus: &[Arc<FmuArchive>], fi: usize, name: &str) -> Result<ParamHandle> {
+    let info = fmus[fi].var(name)?;
+    if !matches!(info.causality, "parameter" | "input") {
+        return Err(Error::Fmu {
+            path: fmus[fi].path.clone(),
+            message: format!("\"{}.{name}\" is a {} variable, not a parameter", fmus[fi].name, info.causality),
+        });
+    }
+    Ok(ParamHandle { fmu: fi, vr: info.vr, ty: info.ty })
+}
+
+fn convert(origin: &str, fmu: &str, name: &str, ty: VarType, v: &toml::Value) -> Result<ParamValue> {
+    let mismatch = || {
+        Error::config(
+            origin,
+            format!("parameter {fmu}.{name} is of type {ty:?}; the value {v} does not fit"),
+        )
+    };
+    Ok(match (ty, v) {
+        (VarType::Real, toml::Value::Float(x)) => ParamValue::Real(*x),
+        (VarType::Real, toml::Value::Integer(i)) => ParamValue::Real(*i as f64),
+        (VarType::Integer, toml::Value::Integer(i)) => {
+            ParamValue::Integer(i32::try_from(*i).map_err(|_| mismatch())?)
+        }
+        (VarType::Boolean, toml::Value::Boolean(b)) => ParamValue::Boolean(*b),
+        _ => return Err(mismatch()),
+    })
+}
+
+/// The outcome of one run: the recorded rows, complete or not.
+#[derive(Debug)]
+pub struct RunResult {
+    /// Column names, `time` first.
+    pub columns: Vec<String>,
+    /// Row-major values, `columns.len()` per row.
+    pub data: Vec<f64>,
+    /// False if the run stopped on an error or was stopped by the observer.
+    pub complete: bool,
+    /// Set when an observer asked to stop.
+    pub stopped_by_observer: bool,
+    /// The error that stopped the run.
+    pub error: Option<Error>,
+}
+
+impl RunResult {
+    /// Number of rows.
+    pub fn n_rows(&self) -> usize {
+        self.data.len() / self.columns.len().max(1)
+    }
+
+    /// Row `k`.
+    pub fn row(&self, k: usize) -> &[f64] {
+        let n = self.columns.len();
+        &self.data[k * n..(k + 1) * n]
+    }
+
+    /// Column `name` as a vector.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let j = self.columns.iter().position(|c| c == name)?;
+        Some((0..self.n_rows()).map(|k| self.row(k)[j]).collect())
+    }
+}
+
+/// What an observer says after each recorded row.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StepControl {
+    /// Go on.
+    Continue,
+    /// Stop here (the result is marked incomplete).
+    Stop,
+}
+
+/// One instance of each FMU of a system, for one thread.
+pub struct Runner {
+    system: Arc<System>,
+    slaves: Vec<Slave>,
+    values: Vec<Vec<f64>>,
+    in_vrs: Vec<Vec<u32>>,
+    in_vals: Vec<Vec<f64>>,
+    fresh: bool,
+    reference: Option<([f64; 4], Vec<[f64; 6]>)>,
+}
+
+impl Runner {
+    /// Instantiates every FMU of `system`.
+    pub fn new(system: Arc<System>) -> Result<Self> {
+        let slaves = system.fmus.iter().map(|f| f.instantiate()).collect::<Result<Vec<_>>>()?;
+        let values = system.reads.iter().map(|r| vec![0.0; r.len()]).collect();
+        let in_vrs = system.inputs.iter().map(|l| l.iter().map(|(vr, _)| *vr).collect()).collect();
+        let in_vals = system.inputs.iter().map(|l| vec![0.0; l.len()]).collect();
+        Ok(Runner { system, slaves, values, in_vrs, in_vals, fresh: true, reference: None })
+    }
+
+    /// The system.
+    pub fn system(&self) -> &Arc<System> {
+        &self.system
+    }
+
+    /// Runs the system once with the configured parameters, then `overrides`; `observer` sees
+    /// every recorded row (time first) and may stop the run.
+    pub fn run(
+        &mut self,
+        overrides: &[(ParamHandle, ParamValue)],
+        observer: &mut dyn FnMut(usize, &[f64]) -> StepControl,
+    ) -> RunResult {
+        let mut columns = vec!["time".to_string()];
+        columns.extend(self.system.columns.iter().cloned());
+        let mut result = RunResult {
+            columns,
+            data: Vec::with_capacity((self.system.config.n_steps() + 1) * (self.system.columns.len() + 1)),
+            complete: false,
+            stopped_by_observer: false,
+            error: None,
+        };
+        match self.run_inner(overrides, observer, &mut result) {
+            Ok(()) => result.complete = !result.stopped_by_observer,
+            Err(e) => result.error = Some(e),
+        }
+        result
+    }
+
+    fn set_parameter(&mut self, h: ParamHandle, v: ParamValue) -> Result<()> {
+        let s = &mut self.slaves[h.fmu];
+        match v {
+            ParamValue::Real(x) => s.set_real(&[h.vr], &[x]),
+            ParamValue::Integer(i) => s.set_integer(&[h.vr], &[i]),
+            ParamValue::Boolean(b) => s.set_boolean(&[h.vr], &[b]),
+        }
+    }
+
+    fn read(&mut self, i: usize) -> Result<()> {
+        let sys = &self.system;
+        self.slaves[i].get_real(&sys.reads[i], &mut self.values[i])
+    }
+
+    fn value(&self, src: Source, k: usize) -> f64 {
+        match src {
+            Source::Fmu { fmu, slot } => self.values[fmu][slot],
+            Source::Reference(sig) => {
+                let r = &self.reference.as_ref().map(|r| &r.1[k]);
+                match (r, sig) {
+                    (Some(r), RefSignal::Q(i)) => r[i],
+                    (Some(r), RefSignal::Qd(i)) => r[3 + i],
+                    (None, _) => 0.0,
+                }
+            }
+        }
+    }
+
+    fn set_inputs(&mut self, i: usize, k: usize) -> Result<()> {
+        let sys = Arc::clone(&self.system);
+        for (j, (_, src)) in sys.inputs[i].iter().enumerate() {
+            self.in_vals[i][j] = self.value(*src, k);
+        }
+        if self.in_vrs[i].is_empty() {
+            return Ok(());
+        }
+        self.slaves[i].set_real(&self.in_vrs[i], &self.in_vals[i])
+    }
+
+    fn compute_reference(&mut self) -> Result<()> {
+        let sys = Arc::clone(&self.system);
+        if !sys.uses_reference {
+            return Ok(());
+        }
+        let mut p = RobotParams::default();
+        if let Some((fi, vrs)) = sys.geometry_from {
+            let mut g = [0.0; 4];
+            self.slaves[fi].get_real(&vrs, &mut g)?;
+            p.r_base = g[0];
+            p.r_platform = g[1];
+            p.l_arm = g[2];
+            p.l_rod = g[3];
+        }
+        let geometry = [p.r_base, p.r_platform, p.l_arm, p.l_rod];
+        if self.reference.as_ref().is_some_and(|(g, _)| *g == geometry) {
+            return Ok(());
+        }
+        let kin = Kinematics::new(&p);
+        let traj = PaperTrajectory::default();
+        let (t0, h, n) = (sys.config.start_time, sys.config.step, sys.config.n_steps());
+        let mut samples = Vec::with_capacity(n + 1);
+        for k in 0..=n {
+            let t = t0 + k as f64 * h;
+            let r = traj.joint_reference(&kin, t).map_err(|e| Error::Reference { time: t, message: e.to_string() })?;
+            samples.push([r.q.x, r.q.y, r.q.z, r.qd.x, r.qd.y, r.qd.z]);
+        }
+        self.reference = Some((geometry, samples));
+        Ok(())
+    }
+
+    fn record(&self, row: &mut [f64], k: usize, only_fmu: Option<usize>) {
+        for (j, src) in self.system.record.iter().enumerate() {
+            let take = match (*src, only_fmu) {
+                (Source::Fmu { fmu, .. }, Some(f)) => fmu == f,
+                (Source::Fmu { fmu, .. }, None) => !self.system.sampled[fmu],
+                (Source::Reference(_), None) => true,
+                (Source::Reference(_), Some(_)) => false,
+            };
+            if take {
+                row[j + 1] = self.value(*src, k);
+            }
+        }
+    }
+
+    fn run_inner(
+        &mut self,
+        overrides: &[(ParamHandle, ParamValue)],
+        observer: &mut dyn FnMut(usize, &[f64]) -> StepControl,
+        result: &mut RunResult,
+    ) -> Result<()> {
+        let sys = Arc::clone(&self.system);
+        let n_fmus = self.slaves.len();
+        if !self.fresh {
+            for s in &mut self.slaves {
+                s.reset()?;
+            }
+        }
+        self.fresh = false;
+        let (t0, h, n) = (sys.config.start_time, sys.config.step, sys.config.n_steps());
+        for i in 0..n_fmus {
+            self.slaves[i].setup_experiment(t0)?;
+            for &(p, v) in &sys.parameters[i] {
+                self.set_parameter(p, v)?;
+            }
+        }
+        for &(p, v) in overrides {
+            self.set_parameter(p, v)?;
+        }
+        for s in &mut self.slaves {
+            s.enter_initialization_mode()?;
+        }
+        self.compute_reference()?;
+        for i in 0..n_fmus {
+            self.read(i)?;
+        }
+        for i in 0..n_fmus {
+            self.set_inputs(i, 0)?;
+        }
+        for s in &mut self.slaves {
+            s.exit_initialization_mode()?;
+        }
+        for i in 0..n_fmus {
+            self.read(i)?;
+        }
+        let ncol = result.columns.len();
+        let mut row = vec![0.0; ncol];
+        for k in 0..=n {
+            let t = t0 + k as f64 * h;
+            row[0] = t;
+            self.record(&mut row, k, None);
+            if k == n {
+                for i in (0..n_fmus).filter(|&i| sys.sampled[i]) {
+                    self.set_inputs(i, k)?;
+                    self.slaves[i].do_step(t, h)?;
+                    self.read(i)?;
+                    self.record(&mut row, k, Some(i));
+                }
+            } else {
+                match sys.config.algorithm {
+                    Algorithm::GaussSeidel => {
+                        for i in 0..n_fmus {
+                            self.set_inputs(i, k)?;
+                            self.slaves[i].do_step(t, h)?;
+                            self.read(i)?;
+                            if sys.sampled[i] {
+                                self.record(&mut row, k, Some(i));
+                            }
+                        }
+                    }
+                    Algorithm::Jacobi => {
+                        for i in 0..n_fmus {
+                            self.set_inputs(i, k)?;
+                        }
+                        for i in 0..n_fmus {
+                            self.slaves[i].do_step(t, h)?;
+                        }
+                        for i in 0..n_fmus {
+                            self.read(i)?;
+                            if sys.sampled[i] {
+                                self.record(&mut row, k, Some(i));
+                            }
+                        }
+                    }
+                }
+            }
+            result.data.extend_from_slice(&row);
+            if observer(k, &row) == StepControl::Stop {
+                result.stopped_by_observer = true;
+                return Ok(());
+            }
+        }
+        Ok(())
+    }
+}

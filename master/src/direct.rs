@@ -1,0 +1,103 @@
+//! The paper's closed loop calling the Rust libraries directly (no FMI): the same controller
+//! (`it2-fuzzy`), the same plant (`delta`), the same order and recording as the FMI master on
+//! the embedded system. It exists to check the co-simulation (both must agree to 1e-12) and to
+//! measure what FMI costs.
+
+use delta::{Kinematics, PaperTrajectory, Plant, PlantState, RobotParams};
+use it2_fuzzy::controller::{ControllerInputs, ControllerParams, SampledController};
+
+use crate::cosim::RunResult;
+use crate::error::{Error, Result};
+
+/// Columns of the paper's loop, after `time` (as in the embedded system).
+pub const COLUMNS: [&str; 18] = [
+    "q_1", "q_2", "q_3", "qd_1", "qd_2", "qd_3", "tau_1", "tau_2", "tau_3", "U_1", "U_2", "U_3",
+    "x", "y", "z", "q_ref_1", "q_ref_2", "q_ref_3",
+];
+
+/// The direct-call loop's settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DirectLoop {
+    /// Controller parameters.
+    pub controller: ControllerParams,
+    /// Robot parameters.
+    pub robot: RobotParams,
+    /// Initial state.
+    pub initial: PlantState,
+    /// Plant RK4 step bound.
+    pub h_max: f64,
+    /// Communication step.
+    pub step: f64,
+    /// Number of steps.
+    pub n_steps: usize,
+}
+
+impl Default for DirectLoop {
+    fn default() -> Self {
+        DirectLoop {
+            controller: ControllerParams::default(),
+            robot: RobotParams::default(),
+            initial: PlantState::default(),
+            h_max: delta::DEFAULT_H_MAX,
+            step: 1e-3,
+            n_steps: 4000,
+        }
+    }
+}
+
+impl DirectLoop {
+    /// Runs the loop; stops at the first error, returning the rows so far marked incomplete.
+    pub fn run(&self) -> RunResult {
+        let mut columns = vec!["time".to_string()];
+        columns.extend(COLUMNS.iter().map(|c| c.to_string()));
+        let mut result = RunResult {
+            columns,
+            data: Vec::with_capacity((self.n_steps + 1) * (COLUMNS.len() + 1)),
+            complete: false,
+            stopped_by_observer: false,
+            error: None,
+        };
+        match self.run_inner(&mut result.data) {
+            Ok(()) => result.complete = true,
+            Err(e) => result.error = Some(e),
+        }
+        result
+    }
+
+    fn run_inner(&self, data: &mut Vec<f64>) -> Result<()> {
+        let lib = |m: String| Error::config("direct loop", m);
+        let mut controller = SampledController::new(self.controller).map_err(|e| lib(e.to_string()))?;
+        let mut plant = Plant::new(self.robot, self.initial, self.h_max).map_err(|e| lib(e.to_string()))?;
+        let kin = Kinematics::new(&self.robot);
+        let traj = PaperTrajectory::default();
+        let h = self.step;
+        for k in 0..=self.n_steps {
+            let t = k as f64 * h;
+            let r = traj
+                .joint_reference(&kin, t)
+                .map_err(|e| Error::Reference { time: t, message: e.to_string() })?;
+            let s = plant.state;
+            let inputs = ControllerInputs {
+                q_ref: [r.q.x, r.q.y, r.q.z],
+                qd_ref: [r.qd.x, r.qd.y, r.qd.z],
+                q: s.q,
+                qd: s.qd,
+            };
+            let out = controller.sample(&inputs, h).map_err(|e| lib(e.to_string()))?;
+            let x = plant.platform_position().map_err(|e| lib(e.to_string()))?;
+            data.push(t);
+            data.extend_from_slice(&s.q);
+            data.extend_from_slice(&s.qd);
+            data.extend_from_slice(&out.tau);
+            data.extend_from_slice(&out.u);
+            data.extend_from_slice(&x);
+            data.extend_from_slice(&inputs.q_ref);
+            if k < self.n_steps {
+                plant
+                    .do_step(out.tau, h)
+                    .map_err(|e| lib(format!("plant step at t = {t}: {e}")))?;
+            }
+        }
+        Ok(())
+    }
+}

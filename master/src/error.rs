@@ -1,0 +1,86 @@
+//! The master's error type: every failure names the file, FMU, call or variable involved.
+
+use std::path::PathBuf;
+
+/// What went wrong.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The .fmu archive is missing, corrupt or not what the master can run.
+    #[error("{path}: {message}")]
+    Fmu {
+        /// The archive.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
+    /// An FMU function returned fmi2Discard, fmi2Error or fmi2Fatal.
+    #[error("FMU \"{fmu}\": {call} returned {status} at t = {time}{}", messages_suffix(.messages))]
+    FmuCall {
+        /// The FMU's name in the system.
+        fmu: String,
+        /// The FMI function.
+        call: &'static str,
+        /// The status name.
+        status: &'static str,
+        /// Communication time of the call.
+        time: f64,
+        /// What the FMU logged about it.
+        messages: Vec<String>,
+    },
+    /// The system description is invalid.
+    #[error("{origin}: {message}")]
+    Config {
+        /// The file (or "embedded default system", or "--set").
+        origin: String,
+        /// Why.
+        message: String,
+    },
+    /// The reference trajectory could not be computed.
+    #[error("reference trajectory at t = {time}: {message}")]
+    Reference {
+        /// Time.
+        time: f64,
+        /// Why.
+        message: String,
+    },
+    /// Packing the project's FMUs failed.
+    #[error(transparent)]
+    Pack(#[from] fmu_pack::PackError),
+}
+
+fn messages_suffix(messages: &[String]) -> String {
+    if messages.is_empty() {
+        String::new()
+    } else {
+        format!("; the FMU logged:\n  {}", messages.join("\n  "))
+    }
+}
+
+/// Result with the master's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    /// A configuration error.
+    pub fn config(origin: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Config {
+            origin: origin.into(),
+            message: message.into(),
+        }
+    }
+
+    /// An I/O error on `path`.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}

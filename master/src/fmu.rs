@@ -1,0 +1,271 @@
+//! FMU import with rust-fmi: unpack and check an archive, resolve variable names to value
+//! references once, and drive Co-Simulation instances with errors that name the FMU, the call
+//! and what the FMU logged.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::fmi2::schema::{Causality, ScalarVariableElement, Variability};
+use fmi::fmi2::{Fmi2Error, Fmi2Res};
+use fmi::traits::FmiImport;
+
+use crate::error::{Error, Result};
+use crate::logcapture;
+
+/// The FMI type of a variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarType {
+    /// Real
+    Real,
+    /// Integer
+    Integer,
+    /// Boolean
+    Boolean,
+    /// String or Enumeration (not exchanged by this master)
+    Other,
+}
+
+/// What the master needs to know of one variable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VarInfo {
+    /// Value reference.
+    pub vr: u32,
+    /// Type.
+    pub ty: VarType,
+    /// Causality as in the XML (`input`, `output`, `parameter`, ...).
+    pub causality: &'static str,
+    /// Whether the variable may be set after initialization (inputs, tunable parameters).
+    pub tunable: bool,
+}
+
+/// A loaded, checked FMU archive (shared by all instances; `Sync`).
+pub struct FmuArchive {
+    /// The name the system gives this FMU.
+    pub name: String,
+    /// The archive.
+    pub path: PathBuf,
+    import: Fmi2Import,
+    vars: HashMap<String, VarInfo>,
+}
+
+impl std::fmt::Debug for FmuArchive {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FmuArchive")
+            .field("name", &self.name)
+            .field("path", &self.path)
+            .finish()
+    }
+}
+
+impl FmuArchive {
+    /// Loads `path` as the FMU called `name`: the archive must exist, be a zip with a
+    /// modelDescription.xml of FMI 2.0 that offers Co-Simulation.
+    pub fn load(name: &str, path: &Path) -> Result<Self> {
+        let fail = |message: String| Error::Fmu {
+            path: path.to_path_buf(),
+            message,
+        };
+        if !path.is_file() {
+            return Err(fail("no such FMU file".into()));
+        }
+        let peek = fmi::import::peek_descr_path(path)
+            .map_err(|e| fail(format!("not a readable FMU archive: {e}")))?;
+        if !peek.fmi_version.starts_with("2.") {
+            return Err(fail(format!(
+                "fmiVersion is \"{}\"; this master runs FMI 2.0 Co-Simulation FMUs only",
+                peek.fmi_version
+            )));
+        }
+        let import: Fmi2Import = fmi::import::from_path(path)
+            .map_err(|e| fail(format!("cannot unpack or read the FMU: {e}")))?;
+        let md = import.model_description();
+        if md.co_simulation.is_none() {
+            return Err(fail("the FMU does not offer Co-Simulation".into()));
+        }
+        let mut vars = HashMap::new();
+        for v in md.get_model_variables() {
+            let ty = match v.elem {
+                ScalarVariableElement::Real(_) => VarType::Real,
+                ScalarVariableElement::Integer(_) => VarType::Integer,
+                ScalarVariableElement::Boolean(_) => VarType::Boolean,
+                _ => VarType::Other,
+            };
+            let causality = match v.causality {
+                Causality::Parameter => "parameter",
+                Causality::CalculatedParameter => "calculatedParameter",
+                Causality::Input => "input",
+                Causality::Output => "output",
+                Causality::Local => "local",
+                Causality::Independent => "independent",
+            };
+            let tunable = matches!(v.causality, Causality::Input)
+                || (matches!(v.causality, Causality::Parameter)
+                    && matches!(v.variability, Some(Variability::Tunable)));
+            vars.insert(
+                v.name.clone(),
+                VarInfo {
+                    vr: v.value_reference,
+                    ty,
+                    causality,
+                    tunable,
+                },
+            );
+        }
+        Ok(FmuArchive {
+            name: name.to_string(),
+            path: path.to_path_buf(),
+            import,
+            vars,
+        })
+    }
+
+    /// The variable called `var`, or an error that names the FMU file and the variable.
+    pub fn var(&self, var: &str) -> Result<&VarInfo> {
+        self.vars.get(var).ok_or_else(|| Error::Fmu {
+            path: self.path.clone(),
+            message: format!("FMU \"{}\" has no variable named \"{var}\"", self.name),
+        })
+    }
+
+    /// All variable names (for messages and tests).
+    pub fn variable_names(&self) -> Vec<&str> {
+        let mut v: Vec<&str> = self.vars.keys().map(String::as_str).collect();
+        v.sort_unstable();
+        v
+    }
+
+    /// A new Co-Simulation instance (one per worker thread; `reset` it between runs).
+    pub fn instantiate(&self) -> Result<Slave> {
+        logcapture::install();
+        let instance_name = logcapture::unique_instance_name(&self.name);
+        let instance = self
+            .import
+            .instantiate_cs(&instance_name, false, false)
+            .map_err(|e| {
+                let messages = logcapture::take(&instance_name);
+                Error::Fmu {
+                    path: self.path.clone(),
+                    message: format!("fmi2Instantiate failed: {e}; the FMU logged: {messages:?}"),
+                }
+            })?;
+        Ok(Slave {
+            fmu: self.name.clone(),
+            instance_name,
+            instance,
+            time: 0.0,
+        })
+    }
+}
+
+/// One Co-Simulation instance. Not `Send` (rust-fmi's instance holds a raw pointer): create one
+/// per thread.
+pub struct Slave {
+    fmu: String,
+    instance_name: String,
+    instance: InstanceCS,
+    time: f64,
+}
+
+impl Drop for Slave {
+    fn drop(&mut self) {
+        logcapture::forget(&self.instance_name);
+    }
+}
+
+fn status_name(e: &Fmi2Error) -> &'static str {
+    match e {
+        Fmi2Error::Discard => "fmi2Discard",
+        Fmi2Error::Error => "fmi2Error",
+        Fmi2Error::Fatal => "fmi2Fatal",
+        _ => "an unexpected status",
+    }
+}
+
+impl Slave {
+    fn check(&self, call: &'static str, r: std::result::Result<Fmi2Res, Fmi2Error>) -> Result<()> {
+        match r {
+            Ok(_) => Ok(()),
+            Err(e) => Err(Error::FmuCall {
+                fmu: self.fmu.clone(),
+                call,
+                status: status_name(&e),
+                time: self.time,
+                messages: logcapture::take(&self.instance_name),
+            }),
+        }
+    }
+
+    /// The FMU's name in the system.
+    pub fn fmu(&self) -> &str {
+        &self.fmu
+    }
+
+    /// fmi2SetupExperiment (no tolerance, no stop time).
+    pub fn setup_experiment(&mut self, start_time: f64) -> Result<()> {
+        self.time = start_time;
+        let r = self.instance.setup_experiment(None, start_time, None);
+        self.check("fmi2SetupExperiment", r)
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization_mode(&mut self) -> Result<()> {
+        let r = self.instance.enter_initialization_mode();
+        self.check("fmi2EnterInitializationMode", r)
+    }
+
+    /// fmi2ExitInitializationMode.
+    pub fn exit_initialization_mode(&mut self) -> Result<()> {
+        let r = self.instance.exit_initialization_mode();
+        self.check("fmi2ExitInitializationMode", r)
+    }
+
+    /// fmi2SetReal.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
+        let r = self.instance.set_real(vrs, values);
+        self.check("fmi2SetReal", r)
+    }
+
+    /// fmi2GetReal.
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
+        let r = self.instance.get_real(vrs, values);
+        self.check("fmi2GetReal", r)
+    }
+
+    /// fmi2SetInteger.
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
+        let r = self.instance.set_integer(vrs, values);
+        self.check("fmi2SetInteger", r)
+    }
+
+    /// fmi2SetBoolean.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<()> {
+        let values: Vec<i32> = values.iter().map(|&b| i32::from(b)).collect();
+        let r = self.instance.set_boolean(vrs, &values);
+        self.check("fmi2SetBoolean", r)
+    }
+
+    /// fmi2DoStep from `t` by `h`.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
+        self.time = t;
+        let r = self.instance.do_step(t, h, true);
+        self.check("fmi2DoStep", r)?;
+        self.time = t + h;
+        Ok(())
+    }
+
+    /// fmi2Reset.
+    pub fn reset(&mut self) -> Result<()> {
+        let r = self.instance.reset();
+        self.time = 0.0;
+        logcapture::take(&self.instance_name);
+        self.check("fmi2Reset", r)
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> Result<()> {
+        let r = self.instance.terminate();
+        self.check("fmi2Terminate", r)
+    }
+}

@@ -1,0 +1,265 @@
+//! The system description (TOML): FMUs with parameter values, connections output -> input,
+//! the communication step, the stop time and the recorded variables. The paper's closed loop
+//! is embedded ([`PAPER_SYSTEM`]), so no file is needed for it.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+
+/// The embedded default: the paper's closed loop.
+pub const PAPER_SYSTEM: &str = include_str!("paper_system.toml");
+
+/// How FMUs are stepped.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Algorithm {
+    /// One after the other in the order of the `[[fmu]]` list, each on the newest values.
+    #[default]
+    GaussSeidel,
+    /// All on the values of the previous communication point.
+    Jacobi,
+}
+
+/// One FMU of the system.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FmuConfig {
+    /// Name used in connections (`name.variable`).
+    pub name: String,
+    /// The .fmu file.
+    pub path: PathBuf,
+    /// A sampled FMU with zero-order hold: the outputs of doStep(t_k, h) hold over
+    /// [t_k, t_k + h) and are recorded at t_k.
+    #[serde(default)]
+    pub sampled: bool,
+    /// Parameter values by variable name (Real, Integer or Boolean).
+    #[serde(default)]
+    pub parameters: BTreeMap<String, toml::Value>,
+}
+
+/// A connection `from = "fmu.output"` (or `reference.q_ref_i`) `to = "fmu.input"`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConnectionConfig {
+    /// Source.
+    pub from: String,
+    /// Destination.
+    pub to: String,
+}
+
+/// A recorded variable and its column name.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordConfig {
+    /// `fmu.variable` or `reference.signal`.
+    pub var: String,
+    /// Column name in the result (default: `var`).
+    #[serde(default)]
+    pub column: Option<String>,
+}
+
+/// The built-in reference source.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceConfig {
+    /// Only `"paper"` (SPEC 3, Eq. 16) for now.
+    pub trajectory: String,
+    /// The FMU whose parameters R_base, r_platform, l_arm, l_rod give the geometry for the
+    /// inverse kinematics; `None` for the SPEC defaults.
+    #[serde(default)]
+    pub geometry_from: Option<String>,
+}
+
+/// A whole system.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SystemConfig {
+    /// Start time (s).
+    #[serde(default)]
+    pub start_time: f64,
+    /// Stop time (s).
+    pub stop_time: f64,
+    /// Communication step (s).
+    pub step: f64,
+    /// Master algorithm.
+    #[serde(default)]
+    pub algorithm: Algorithm,
+    /// The reference source, if connections use `reference.*`.
+    #[serde(default)]
+    pub reference: Option<ReferenceConfig>,
+    /// FMUs, in Gauss-Seidel order.
+    pub fmu: Vec<FmuConfig>,
+    /// Connections.
+    #[serde(default)]
+    pub connection: Vec<ConnectionConfig>,
+    /// Recorded variables.
+    #[serde(default)]
+    pub record: Vec<RecordConfig>,
+    /// Where this description came from (for messages), and the directory FMU paths are
+    /// relative to.
+    #[serde(skip)]
+    pub origin: Origin,
+}
+
+/// Where a system description came from.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Origin {
+    /// For messages: the file name or "embedded default system".
+    pub label: String,
+    /// Relative FMU paths are resolved against this directory.
+    pub base_dir: PathBuf,
+}
+
+/// One `--set fmu.variable=value` override.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Override {
+    /// FMU name.
+    pub fmu: String,
+    /// Variable name.
+    pub var: String,
+    /// The value as text (parsed by the variable's type).
+    pub value: String,
+}
+
+impl std::str::FromStr for Override {
+    type Err = String;
+
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        let (lhs, value) = s
+            .split_once('=')
+            .ok_or_else(|| format!("\"{s}\" is not of the form fmu.variable=value"))?;
+        let (fmu, var) = lhs
+            .split_once('.')
+            .ok_or_else(|| format!("\"{lhs}\" is not of the form fmu.variable"))?;
+        if fmu.is_empty() || var.is_empty() || value.is_empty() {
+            return Err(format!("\"{s}\" is not of the form fmu.variable=value"));
+        }
+        Ok(Override {
+            fmu: fmu.to_string(),
+            var: var.to_string(),
+            value: value.trim().to_string(),
+        })
+    }
+}
+
+impl SystemConfig {
+    /// Parses a system description.
+    pub fn parse(text: &str, origin: Origin) -> Result<Self> {
+        let mut config: SystemConfig =
+            toml::from_str(text).map_err(|e| Error::config(&origin.label, e.to_string()))?;
+        config.origin = origin;
+        config.check()?;
+        Ok(config)
+    }
+
+    /// Reads a system description file; FMU paths are relative to its directory.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Self::parse(
+            &text,
+            Origin {
+                label: path.display().to_string(),
+                base_dir,
+            },
+        )
+    }
+
+    /// The paper's closed loop, with FMUs looked up in `fmu_dir`.
+    pub fn paper(fmu_dir: &Path) -> Self {
+        Self::parse(
+            PAPER_SYSTEM,
+            Origin {
+                label: "embedded default system".into(),
+                base_dir: fmu_dir.to_path_buf(),
+            },
+        )
+        .unwrap_or_else(|e| unreachable!("the embedded system is valid: {e}"))
+    }
+
+    fn check(&self) -> Result<()> {
+        let bad = |m: String| Err(Error::config(&self.origin.label, m));
+        if !(self.step.is_finite() && self.step > 0.0) {
+            return bad(format!("step = {} must be positive", self.step));
+        }
+        if !(self.start_time.is_finite() && self.stop_time.is_finite() && self.stop_time > self.start_time) {
+            return bad(format!(
+                "stop_time = {} must be after start_time = {}",
+                self.stop_time, self.start_time
+            ));
+        }
+        if self.fmu.is_empty() {
+            return bad("no [[fmu]] in the system".into());
+        }
+        for (i, f) in self.fmu.iter().enumerate() {
+            if f.name == "reference" || f.name.contains('.') || f.name.is_empty() {
+                return bad(format!("FMU name \"{}\" is reserved or contains a dot", f.name));
+            }
+            if self.fmu[..i].iter().any(|g| g.name == f.name) {
+                return bad(format!("two FMUs are named \"{}\"", f.name));
+            }
+        }
+        if let Some(r) = &self.reference
+            && r.trajectory != "paper"
+        {
+            return bad(format!("unknown reference trajectory \"{}\" (known: paper)", r.trajectory));
+        }
+        Ok(())
+    }
+
+    /// Number of communication steps.
+    pub fn n_steps(&self) -> usize {
+        ((self.stop_time - self.start_time) / self.step).round() as usize
+    }
+
+    /// The absolute path of an FMU's archive.
+    pub fn fmu_path(&self, f: &FmuConfig) -> PathBuf {
+        if f.path.is_absolute() {
+            f.path.clone()
+        } else {
+            self.origin.base_dir.join(&f.path)
+        }
+    }
+
+    /// Applies `--set` overrides (FMU parameters; `master.step`, `master.stop_time`).
+    pub fn apply(&mut self, overrides: &[Override]) -> Result<()> {
+        for o in overrides {
+            if o.fmu == "master" {
+                let v: f64 = o
+                    .value
+                    .parse()
+                    .map_err(|_| Error::config("--set", format!("master.{} = {:?} is not a number", o.var, o.value)))?;
+                match o.var.as_str() {
+                    "step" => self.step = v,
+                    "stop_time" => self.stop_time = v,
+                    "start_time" => self.start_time = v,
+                    other => return Err(Error::config("--set", format!("unknown master setting \"{other}\" (step, stop_time, start_time)"))),
+                }
+                continue;
+            }
+            let f = self
+                .fmu
+                .iter_mut()
+                .find(|f| f.name == o.fmu)
+                .ok_or_else(|| Error::config("--set", format!("no FMU named \"{}\" in the system", o.fmu)))?;
+            let value = parse_value(&o.value);
+            f.parameters.insert(o.var.clone(), value);
+        }
+        self.check()
+    }
+}
+
+fn parse_value(s: &str) -> toml::Value {
+    if let Ok(i) = s.parse::<i64>() {
+        toml::Value::Integer(i)
+    } else if let Ok(x) = s.parse::<f64>() {
+        toml::Value::Float(x)
+    } else if let Ok(b) = s.parse::<bool>() {
+        toml::Value::Boolean(b)
+    } else {
+        toml::Value::String(s.to_string())
+    }
+}
