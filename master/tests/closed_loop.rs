@@ -1,0 +1,116 @@
+//! The paper's closed loop through FMI against the same loop calling the libraries directly.
+
+mod common;
+
+use std::sync::Arc;
+
+use master::cosim::{ParamValue, Runner, StepControl, System};
+use master::direct::DirectLoop;
+use master::objectives::{self, ObjectiveColumns};
+use master::system::SystemConfig;
+
+fn paper_system() -> Arc<System> {
+    Arc::new(System::new(SystemConfig::paper(&common::fmu_dir())).unwrap())
+}
+
+fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+#[test]
+fn fmi_loop_equals_direct_loop_to_1e_12() {
+    let system = paper_system();
+    let mut runner = Runner::new(Arc::clone(&system)).unwrap();
+    let fmi = runner.run(&[], &mut |_, _| StepControl::Continue);
+    assert!(fmi.complete, "{:?}", fmi.error);
+    let direct = DirectLoop::default().run();
+    assert!(direct.complete, "{:?}", direct.error);
+    assert_eq!(fmi.columns, direct.columns);
+    assert_eq!(fmi.n_rows(), 4001);
+    let d = max_diff(&fmi.data, &direct.data);
+    assert!(d <= 1e-12, "FMI and direct loops differ by {d}");
+
+    // With other gains, another reducer and alpha, through parameters set per run.
+    let set = [
+        (system.parameter("controller.alpha").unwrap(), ParamValue::Real(0.3)),
+        (system.parameter("controller.Kp").unwrap(), ParamValue::Real(20.0)),
+        (system.parameter("controller.Ki").unwrap(), ParamValue::Real(1.0)),
+        (system.parameter("controller.type_reducer").unwrap(), ParamValue::Integer(2)),
+    ];
+    let fmi = runner.run(&set, &mut |_, _| StepControl::Continue);
+    let mut direct = DirectLoop::default();
+    direct.controller.alpha = 0.3;
+    direct.controller.kp = 20.0;
+    direct.controller.ki = 1.0;
+    direct.controller.type_reducer = 2;
+    let direct = direct.run();
+    let d = max_diff(&fmi.data, &direct.data);
+    assert!(d <= 1e-12, "FMI and direct loops differ by {d} with modified parameters");
+}
+
+#[test]
+fn reset_between_runs_reproduces_the_run_and_threads_do_not_interfere() {
+    let system = paper_system();
+    let mut runner = Runner::new(Arc::clone(&system)).unwrap();
+    let first = runner.run(&[], &mut |_, _| StepControl::Continue);
+    let again = runner.run(&[], &mut |_, _| StepControl::Continue);
+    assert_eq!(first.data, again.data);
+    let kp = system.parameter("controller.Kp").unwrap();
+    let handles: Vec<_> = [10.0, 30.0]
+        .into_iter()
+        .map(|k| {
+            let system = Arc::clone(&system);
+            std::thread::spawn(move || {
+                let mut r = Runner::new(system).unwrap();
+                r.run(&[(kp, ParamValue::Real(k))], &mut |_, _| StepControl::Continue).data
+            })
+        })
+        .collect();
+    let parallel: Vec<Vec<f64>> = handles.into_iter().map(|h| h.join().unwrap()).collect();
+    let seq30 = runner.run(&[(kp, ParamValue::Real(30.0))], &mut |_, _| StepControl::Continue);
+    let seq10 = runner.run(&[(kp, ParamValue::Real(10.0))], &mut |_, _| StepControl::Continue);
+    assert_eq!(parallel[0], seq10.data);
+    assert_eq!(parallel[1], seq30.data);
+    assert_ne!(seq10.data, seq30.data);
+}
+
+#[test]
+fn the_paper_loop_tracks_with_the_default_gains() {
+    let system = paper_system();
+    let mut runner = Runner::new(system).unwrap();
+    let run = runner.run(&[], &mut |_, _| StepControl::Continue);
+    let c = ObjectiveColumns::find(&run.columns).unwrap();
+    let worst = objectives::max_error_after(&run, &c, 0.5);
+    assert!(worst < 0.05, "joint error after 0.5 s: {worst} rad");
+    let o = objectives::compute(&run, &c);
+    // The magnitudes of the paper's Table 2 (its plant differs: not the same numbers).
+    assert!(o.f1 > 0.0 && o.f1 < 10.0, "{o:?}");
+    assert!(o.f2 > 5.0 && o.f2 < 20.0, "{o:?}");
+}
+
+#[test]
+fn an_observer_can_stop_a_run_early() {
+    let system = paper_system();
+    let mut runner = Runner::new(system).unwrap();
+    let run = runner.run(&[], &mut |k, _| if k == 99 { StepControl::Stop } else { StepControl::Continue });
+    assert!(!run.complete && run.stopped_by_observer && run.error.is_none());
+    assert_eq!(run.n_rows(), 100);
+}
+
+#[test]
+fn jacobi_applies_the_torque_one_step_later() {
+    let system = paper_system();
+    let mut config = system.config().clone();
+    config.algorithm = master::system::Algorithm::Jacobi;
+    let jacobi = Arc::new(System::new(config).unwrap());
+    let gs = Runner::new(system).unwrap().run(&[], &mut |_, _| StepControl::Continue);
+    let j = Runner::new(jacobi).unwrap().run(&[], &mut |_, _| StepControl::Continue);
+    assert!(j.complete);
+    let c = gs.columns.iter().position(|c| c == "q_1").unwrap();
+    // Same start, then the loops drift apart a little but both track.
+    assert_eq!(gs.row(0)[c], j.row(0)[c]);
+    assert_ne!(gs.row(10)[c], j.row(10)[c]);
+    let cols = ObjectiveColumns::find(&j.columns).unwrap();
+    assert!(objectives::max_error_after(&j, &cols, 0.5) < 0.05);
+}

@@ -1,0 +1,28 @@
+//! Shared by the master's integration tests: the packed FMUs of this workspace.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+/// The directory with freshly built and packed FMUs (FMU_DIR if set, else target/fmu, packed
+/// once per test binary so that the FMUs are never stale).
+pub fn fmu_dir() -> PathBuf {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        if let Some(dir) = std::env::var_os("FMU_DIR") {
+            return PathBuf::from(dir);
+        }
+        let dir = fmu_pack::default_fmu_dir();
+        fmu_pack::build_and_pack_all(&dir).expect("building and packing the FMUs");
+        dir
+    })
+    .clone()
+}
+
+/// A fresh scratch directory under target/.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = fmu_pack::target_dir().join("test-scratch").join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
