@@ -14,7 +14,8 @@ echo "== cargo clippy"
 cargo clippy --workspace --all-targets --release -- -D warnings
 echo "== cargo test"
 cargo test --workspace --release
-echo "== pack the FMUs"
+echo "== pack the FMUs, build the master"
 cargo run --release -q -p fmu-pack -- "$ROOT/target/fmu"
+cargo build --release -q -p master
 echo "== pytest (fmpy)"
-FMU_DIR="$ROOT/target/fmu" .venv/bin/python -m pytest tests -q -p no:cacheprovider
+FMU_DIR="$ROOT/target/fmu" MASTER_BIN="$ROOT/target/release/master" .venv/bin/python -m pytest tests -q -p no:cacheprovider

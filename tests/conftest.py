@@ -95,3 +95,13 @@ class Slave:
         except Exception:
             pass
         self.fmu.freeInstance()
+
+
+MASTER = pathlib.Path(os.environ.get("MASTER_BIN", ROOT / "target" / "release" / "master"))
+
+
+@pytest.fixture(scope="session")
+def master_bin() -> pathlib.Path:
+    if not MASTER.is_file():
+        pytest.fail(f"{MASTER} is missing: run scripts/test.sh (or `cargo build --release -p master`) first")
+    return MASTER

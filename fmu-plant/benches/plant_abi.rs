@@ -14,7 +14,14 @@ fn plant_step(c: &mut Criterion) {
     let mut fmu = InProcess::<DeltaRobot>::instantiate(true, false).unwrap();
     assert_eq!(fmu.initialize(), Fmi2Status::Ok);
     let tau_vr = [Vr::Tau1 as u32, Vr::Tau2 as u32, Vr::Tau3 as u32];
-    let out_vr = [Vr::Q1 as u32, Vr::Q2 as u32, Vr::Q3 as u32, Vr::Qd1 as u32, Vr::Qd2 as u32, Vr::Qd3 as u32];
+    let out_vr = [
+        Vr::Q1 as u32,
+        Vr::Q2 as u32,
+        Vr::Q3 as u32,
+        Vr::Qd1 as u32,
+        Vr::Qd2 as u32,
+        Vr::Qd3 as u32,
+    ];
     // A gravity-compensating torque keeps the robot near its start for the whole benchmark.
     let plant = Plant::default();
     let q = delta::nalgebra::Vector3::from(plant.state.q);
@@ -23,15 +30,18 @@ fn plant_step(c: &mut Criterion) {
     let hold = [g.x, g.y, g.z];
     let mut k = 0u64;
     let h = 1e-3;
-    c.bench_function("plant doStep 1 ms via FMI layer (set 3 + doStep + get 6)", |b| {
-        b.iter(|| {
-            let s = 0.05 * (k as f64 * 1e-3).sin();
-            fmu.set_real(&tau_vr, &[hold[0] + s, hold[1] - s, hold[2]]);
-            let st = fmu.do_step(k as f64 * h, h);
-            k += 1;
-            black_box((st, fmu.get_real(&out_vr)))
-        })
-    });
+    c.bench_function(
+        "plant doStep 1 ms via FMI layer (set 3 + doStep + get 6)",
+        |b| {
+            b.iter(|| {
+                let s = 0.05 * (k as f64 * 1e-3).sin();
+                fmu.set_real(&tau_vr, &[hold[0] + s, hold[1] - s, hold[2]]);
+                let st = fmu.do_step(k as f64 * h, h);
+                k += 1;
+                black_box((st, fmu.get_real(&out_vr)))
+            })
+        },
+    );
     let mut direct = Plant::default();
     let mut j = 0u64;
     c.bench_function("plant do_step 1 ms, direct call", |b| {

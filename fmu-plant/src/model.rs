@@ -110,7 +110,7 @@ impl Fmi2Model for DeltaRobot {
                 self.plant.state.qd = self.qd0;
             }
             Vr::HMax => {
-                if !(x > 0.0) {
+                if x.is_nan() || x <= 0.0 {
                     return Err(err(format!("h_max = {x} s must be positive")));
                 }
                 self.plant.h_max = x;
@@ -137,7 +137,9 @@ impl Fmi2Model for DeltaRobot {
             qd: self.qd0,
         };
         self.plant = Plant::new(self.plant.params, state, self.plant.h_max).map_err(|e| {
-            err(format!("the parameters or the initial state (q0_i, qd0_i) make no valid robot: {e}"))
+            err(format!(
+                "the parameters or the initial state (q0_i, qd0_i) make no valid robot: {e}"
+            ))
         })?;
         self.initialized = true;
         Ok(())
@@ -178,7 +180,7 @@ impl Fmi2Model for DeltaRobot {
 
     fn check_restored(&self) -> ModelResult {
         self.plant.params.validate().map_err(err)?;
-        if !(self.plant.h_max > 0.0) || !self.tau.iter().all(|t| t.is_finite()) {
+        if self.plant.h_max.is_nan() || self.plant.h_max <= 0.0 || !self.tau.iter().all(|t| t.is_finite()) {
             return Err(err("invalid h_max or torque"));
         }
         if self.initialized {

@@ -6,12 +6,20 @@ use fmi2_export::{Causality, VarSpec, variables};
 const PAR: Causality = Causality::Parameter;
 
 const fn torque(name: &'static str, description: &'static str) -> VarSpec {
-    VarSpec::real(name, Causality::Input).start(0.0).unit("N.m").description(description)
+    VarSpec::real(name, Causality::Input)
+        .start(0.0)
+        .unit("N.m")
+        .description(description)
 }
 
 /// A state that is also an output: no direct dependency on any input (ModelStructure
 /// `dependencies=""`, as the Reference FMUs write states), its initial value from a parameter.
-const fn state(name: &'static str, unit: &'static str, from: &'static [&'static str], description: &'static str) -> VarSpec {
+const fn state(
+    name: &'static str,
+    unit: &'static str,
+    from: &'static [&'static str],
+    description: &'static str,
+) -> VarSpec {
     VarSpec::real(name, Causality::Output)
         .unit(unit)
         .description(description)
@@ -26,7 +34,9 @@ const fn position(name: &'static str, description: &'static str) -> VarSpec {
         .depends_on(&["q_1", "q_2", "q_3"])
 }
 
-const ALL_KNOWNS: &[&str] = &["q_1", "q_2", "q_3", "qd_1", "qd_2", "qd_3", "tau_1", "tau_2", "tau_3"];
+const ALL_KNOWNS: &[&str] = &[
+    "q_1", "q_2", "q_3", "qd_1", "qd_2", "qd_3", "tau_1", "tau_2", "tau_3",
+];
 
 const fn der_q(name: &'static str, of: &'static str, rate: &'static [&'static str]) -> VarSpec {
     VarSpec::real(name, Causality::Local)
@@ -44,8 +54,16 @@ const fn der_qd(name: &'static str, of: &'static str) -> VarSpec {
         .description("joint acceleration from the forward dynamics (Eq. 1)")
 }
 
-const fn param(name: &'static str, start: f64, unit: &'static str, description: &'static str) -> VarSpec {
-    VarSpec::real(name, PAR).start(start).unit(unit).description(description)
+const fn param(
+    name: &'static str,
+    start: f64,
+    unit: &'static str,
+    description: &'static str,
+) -> VarSpec {
+    VarSpec::real(name, PAR)
+        .start(start)
+        .unit(unit)
+        .description(description)
 }
 
 variables! {

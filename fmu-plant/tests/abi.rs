@@ -10,7 +10,12 @@ use fmi2_export::types::Fmi2Status;
 
 const TAU: [u32; 3] = [Vr::Tau1 as u32, Vr::Tau2 as u32, Vr::Tau3 as u32];
 const STATE: [u32; 6] = [
-    Vr::Q1 as u32, Vr::Q2 as u32, Vr::Q3 as u32, Vr::Qd1 as u32, Vr::Qd2 as u32, Vr::Qd3 as u32,
+    Vr::Q1 as u32,
+    Vr::Q2 as u32,
+    Vr::Q3 as u32,
+    Vr::Qd1 as u32,
+    Vr::Qd2 as u32,
+    Vr::Qd3 as u32,
 ];
 const XYZ: [u32; 3] = [Vr::X as u32, Vr::Y as u32, Vr::Z as u32];
 
@@ -21,7 +26,11 @@ fn torque(k: usize) -> [f64; 3] {
     let z = Vector3::zeros();
     let g = plant.dynamics().inverse_dynamics(&q, &z, &z).unwrap();
     let t = k as f64 * 1e-3;
-    [g.x + 0.5 * (3.0 * t).sin(), g.y - 0.3 * (2.0 * t).cos(), g.z + 0.2]
+    [
+        g.x + 0.5 * (3.0 * t).sin(),
+        g.y - 0.3 * (2.0 * t).cos(),
+        g.z + 0.2,
+    ]
 }
 
 #[test]
@@ -33,7 +42,12 @@ fn co_simulation_matches_the_library() {
     for k in 0..1000 {
         let tau = torque(k);
         assert_eq!(fmu.set_real(&TAU, &tau), Fmi2Status::Ok);
-        assert_eq!(fmu.do_step(k as f64 * 1e-3, 1e-3), Fmi2Status::Ok, "{}", fmu.last_message());
+        assert_eq!(
+            fmu.do_step(k as f64 * 1e-3, 1e-3),
+            Fmi2Status::Ok,
+            "{}",
+            fmu.last_message()
+        );
         direct.do_step(tau, 1e-3).unwrap();
         let got = fmu.get_real(&STATE).unwrap();
         for (g, w) in got.iter().zip(direct.state.to_array()) {
@@ -54,18 +68,30 @@ fn model_exchange_exposes_states_and_derivatives() {
     assert_eq!(fmu.enter_continuous_time_mode(), Fmi2Status::Ok);
     let x0 = fmu.get_continuous_states(6).unwrap();
     assert_eq!(x0, PlantState::default().to_array().to_vec());
-    let state = PlantState { q: [0.3, 0.35, 0.28], qd: [0.1, -0.2, 0.05] };
+    let state = PlantState {
+        q: [0.3, 0.35, 0.28],
+        qd: [0.1, -0.2, 0.05],
+    };
     assert_eq!(fmu.set_continuous_states(&state.to_array()), Fmi2Status::Ok);
     assert_eq!(fmu.set_real(&TAU, &[1.0, 2.0, 3.0]), Fmi2Status::Ok);
     let dx = fmu.get_derivatives(6).unwrap();
-    let want = Plant::default().derivatives(&state, [1.0, 2.0, 3.0]).unwrap();
+    let want = Plant::default()
+        .derivatives(&state, [1.0, 2.0, 3.0])
+        .unwrap();
     assert_eq!(dx, want.to_vec());
     // The der(...) variables read the same.
     let der: Vec<u32> = (Vr::DerQ1 as u32..=Vr::DerQd3 as u32).collect();
     assert_eq!(fmu.get_real(&der).unwrap(), want.to_vec());
     // A state outside the workspace is refused, naming why.
-    assert_eq!(fmu.set_continuous_states(&[2.5, 2.5, 2.5, 0.0, 0.0, 0.0]), Fmi2Status::Error);
-    assert!(fmu.last_message().contains("workspace"), "{}", fmu.last_message());
+    assert_eq!(
+        fmu.set_continuous_states(&[2.5, 2.5, 2.5, 0.0, 0.0, 0.0]),
+        Fmi2Status::Error
+    );
+    assert!(
+        fmu.last_message().contains("workspace"),
+        "{}",
+        fmu.last_message()
+    );
 }
 
 #[test]
@@ -75,7 +101,10 @@ fn initial_state_comes_from_q0_and_qd0() {
     let q0 = [Vr::Q01 as u32, Vr::Q02 as u32, Vr::Q03 as u32];
     assert_eq!(fmu.set_real(&q0, &[0.2, 0.3, 0.4]), Fmi2Status::Ok);
     assert_eq!(fmu.enter_initialization_mode(), Fmi2Status::Ok);
-    assert_eq!(fmu.get_real(&STATE).unwrap(), vec![0.2, 0.3, 0.4, 0.0, 0.0, 0.0]);
+    assert_eq!(
+        fmu.get_real(&STATE).unwrap(),
+        vec![0.2, 0.3, 0.4, 0.0, 0.0, 0.0]
+    );
     assert_eq!(fmu.exit_initialization_mode(), Fmi2Status::Ok);
     let xyz = fmu.get_real(&XYZ).unwrap();
     assert!(xyz[2] < -0.4, "{xyz:?}");
@@ -95,8 +124,16 @@ fn bad_parameters_are_refused_at_initialization_naming_them() {
         assert_eq!(fmu.setup_experiment(0.0), Fmi2Status::Ok);
         assert_eq!(fmu.set_real(&[v as u32], &[x]), Fmi2Status::Ok);
         assert_eq!(fmu.enter_initialization_mode(), Fmi2Status::Ok);
-        assert_eq!(fmu.exit_initialization_mode(), Fmi2Status::Error, "{name} = {x}");
-        assert!(fmu.last_message().contains(name), "{name}: {}", fmu.last_message());
+        assert_eq!(
+            fmu.exit_initialization_mode(),
+            Fmi2Status::Error,
+            "{name} = {x}"
+        );
+        assert!(
+            fmu.last_message().contains(name),
+            "{name}: {}",
+            fmu.last_message()
+        );
     }
     // h_max must be positive, checked when set.
     let mut fmu = InProcess::<DeltaRobot>::instantiate(true, false).unwrap();
@@ -105,7 +142,10 @@ fn bad_parameters_are_refused_at_initialization_naming_them() {
     // NaN torque: refused by name.
     let mut fmu = InProcess::<DeltaRobot>::instantiate(true, false).unwrap();
     assert_eq!(fmu.initialize(), Fmi2Status::Ok);
-    assert_eq!(fmu.set_real(&[Vr::Tau2 as u32], &[f64::NAN]), Fmi2Status::Error);
+    assert_eq!(
+        fmu.set_real(&[Vr::Tau2 as u32], &[f64::NAN]),
+        Fmi2Status::Error
+    );
     assert!(fmu.last_message().contains("\"tau_2\""));
 }
 
@@ -128,7 +168,10 @@ fn leaving_the_workspace_is_an_error_never_nan() {
     }
     let k = failed_at.expect("the unpowered robot leaves the workspace");
     let msg = fmu.last_message();
-    assert!(msg.contains("workspace") || msg.contains("singular"), "step {k}: {msg}");
+    assert!(
+        msg.contains("workspace") || msg.contains("singular"),
+        "step {k}: {msg}"
+    );
 }
 
 #[test]

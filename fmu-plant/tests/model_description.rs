@@ -22,7 +22,11 @@ fn start_values_are_those_of_the_table() {
 #[test]
 fn robot_parameters_follow_the_spec_table() {
     let defaults = RobotParams::default();
-    for (i, (name, unit)) in RobotParams::NAMES.iter().zip(RobotParams::UNITS).enumerate() {
+    for (i, (name, unit)) in RobotParams::NAMES
+        .iter()
+        .zip(RobotParams::UNITS)
+        .enumerate()
+    {
         let spec = Vr::VARIABLES[FIRST_ROBOT_PARAM as usize + i];
         assert_eq!(spec.name, *name);
         assert_eq!(spec.unit, Some(unit), "{name}");

@@ -83,7 +83,10 @@ pub struct System {
 
 impl std::fmt::Debug for System {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("System").field("fmus", &self.fmus).field("columns", &self.columns).finish()
+        f.debug_struct("System")
+            .field("fmus", &self.fmus)
+            .field("columns", &self.columns)
+            .finish()
     }
 }
 
@@ -121,25 +124,39 @@ impl System {
         };
         // Resolves "fmu.var" (or "reference.signal") as a Real source.
         let mut uses_reference = false;
-        let mut source = |text: &str, what: &str, slot_of: &mut dyn FnMut(usize, u32) -> usize| -> Result<Source> {
+        let mut source = |text: &str,
+                          what: &str,
+                          slot_of: &mut dyn FnMut(usize, u32) -> usize|
+         -> Result<Source> {
             let (f, v) = text
                 .split_once('.')
                 .ok_or_else(|| bad(format!("{what} \"{text}\" is not of the form fmu.variable")))?;
             if f == "reference" {
                 if config.reference.is_none() {
-                    return Err(bad(format!("{what} \"{text}\" uses the reference, but the system has no [reference]")));
+                    return Err(bad(format!(
+                        "{what} \"{text}\" uses the reference, but the system has no [reference]"
+                    )));
                 }
                 uses_reference = true;
-                return parse_reference(v)
-                    .map(Source::Reference)
-                    .ok_or_else(|| bad(format!("{what} \"{text}\": the reference has q_ref_1..3 and qd_ref_1..3")));
+                return parse_reference(v).map(Source::Reference).ok_or_else(|| {
+                    bad(format!(
+                        "{what} \"{text}\": the reference has q_ref_1..3 and qd_ref_1..3"
+                    ))
+                });
             }
-            let fi = index_of(f).ok_or_else(|| bad(format!("{what} \"{text}\": no FMU named \"{f}\"")))?;
+            let fi = index_of(f)
+                .ok_or_else(|| bad(format!("{what} \"{text}\": no FMU named \"{f}\"")))?;
             let info = fmus[fi].var(v)?;
             if info.ty != VarType::Real {
-                return Err(bad(format!("{what} \"{text}\" is of type {:?}; only Real values are exchanged and recorded", info.ty)));
+                return Err(bad(format!(
+                    "{what} \"{text}\" is of type {:?}; only Real values are exchanged and recorded",
+                    info.ty
+                )));
             }
-            Ok(Source::Fmu { fmu: fi, slot: slot_of(fi, info.vr) })
+            Ok(Source::Fmu {
+                fmu: fi,
+                slot: slot_of(fi, info.vr),
+            })
         };
         let mut inputs: Vec<Vec<(u32, Source)>> = vec![Vec::new(); fmus.len()];
         for c in &config.connection {
@@ -148,17 +165,30 @@ impl System {
                 let name = c.from.split_once('.').map(|x| x.1).unwrap_or_default();
                 let info = fmus[fmu].var(name)?;
                 if info.causality != "output" {
-                    return Err(bad(format!("connection source \"{}\" is a {} variable, not an output", c.from, info.causality)));
+                    return Err(bad(format!(
+                        "connection source \"{}\" is a {} variable, not an output",
+                        c.from, info.causality
+                    )));
                 }
             }
-            let (f, v) = c
-                .to
-                .split_once('.')
-                .ok_or_else(|| bad(format!("connection destination \"{}\" is not of the form fmu.variable", c.to)))?;
-            let fi = index_of(f).ok_or_else(|| bad(format!("connection destination \"{}\": no FMU named \"{f}\"", c.to)))?;
+            let (f, v) = c.to.split_once('.').ok_or_else(|| {
+                bad(format!(
+                    "connection destination \"{}\" is not of the form fmu.variable",
+                    c.to
+                ))
+            })?;
+            let fi = index_of(f).ok_or_else(|| {
+                bad(format!(
+                    "connection destination \"{}\": no FMU named \"{f}\"",
+                    c.to
+                ))
+            })?;
             let info: &VarInfo = fmus[fi].var(v)?;
             if info.causality != "input" {
-                return Err(bad(format!("connection destination \"{}\" is a {} variable, not an input", c.to, info.causality)));
+                return Err(bad(format!(
+                    "connection destination \"{}\" is a {} variable, not an input",
+                    c.to, info.causality
+                )));
             }
             if info.ty != VarType::Real {
                 return Err(bad(format!(
@@ -186,10 +216,18 @@ impl System {
             }
             parameters.push(list);
         }
-        let geometry_from = match config.reference.as_ref().and_then(|r| r.geometry_from.as_deref()) {
+        let geometry_from = match config
+            .reference
+            .as_ref()
+            .and_then(|r| r.geometry_from.as_deref())
+        {
             None => None,
             Some(name) => {
-                let fi = index_of(name).ok_or_else(|| bad(format!("[reference] geometry_from: no FMU named \"{name}\"")))?;
+                let fi = index_of(name).ok_or_else(|| {
+                    bad(format!(
+                        "[reference] geometry_from: no FMU named \"{name}\""
+                    ))
+                })?;
                 let mut vrs = [0u32; 4];
                 for (slot, g) in vrs.iter_mut().zip(GEOMETRY) {
                     *slot = fmus[fi].var(g)?.vr;
@@ -229,9 +267,12 @@ impl System {
 
     /// Resolves `fmu.variable` to a parameter handle for [`Runner::run`].
     pub fn parameter(&self, path: &str) -> Result<ParamHandle> {
-        let (f, v) = path
-            .split_once('.')
-            .ok_or_else(|| Error::config("parameter", format!("\"{path}\" is not of the form fmu.variable")))?;
+        let (f, v) = path.split_once('.').ok_or_else(|| {
+            Error::config(
+                "parameter",
+                format!("\"{path}\" is not of the form fmu.variable"),
+            )
+        })?;
         let fi = self
             .config
             .fmu
@@ -247,13 +288,26 @@ fn resolve_parameter(fmus: &[Arc<FmuArchive>], fi: usize, name: &str) -> Result<
     if !matches!(info.causality, "parameter" | "input") {
         return Err(Error::Fmu {
             path: fmus[fi].path.clone(),
-            message: format!("\"{}.{name}\" is a {} variable, not a parameter", fmus[fi].name, info.causality),
+            message: format!(
+                "\"{}.{name}\" is a {} variable, not a parameter",
+                fmus[fi].name, info.causality
+            ),
         });
     }
-    Ok(ParamHandle { fmu: fi, vr: info.vr, ty: info.ty })
+    Ok(ParamHandle {
+        fmu: fi,
+        vr: info.vr,
+        ty: info.ty,
+    })
 }
 
-fn convert(origin: &str, fmu: &str, name: &str, ty: VarType, v: &toml::Value) -> Result<ParamValue> {
+fn convert(
+    origin: &str,
+    fmu: &str,
+    name: &str,
+    ty: VarType,
+    v: &toml::Value,
+) -> Result<ParamValue> {
     let mismatch = || {
         Error::config(
             origin,
@@ -328,11 +382,27 @@ pub struct Runner {
 impl Runner {
     /// Instantiates every FMU of `system`.
     pub fn new(system: Arc<System>) -> Result<Self> {
-        let slaves = system.fmus.iter().map(|f| f.instantiate()).collect::<Result<Vec<_>>>()?;
+        let slaves = system
+            .fmus
+            .iter()
+            .map(|f| f.instantiate())
+            .collect::<Result<Vec<_>>>()?;
         let values = system.reads.iter().map(|r| vec![0.0; r.len()]).collect();
-        let in_vrs = system.inputs.iter().map(|l| l.iter().map(|(vr, _)| *vr).collect()).collect();
+        let in_vrs = system
+            .inputs
+            .iter()
+            .map(|l| l.iter().map(|(vr, _)| *vr).collect())
+            .collect();
         let in_vals = system.inputs.iter().map(|l| vec![0.0; l.len()]).collect();
-        Ok(Runner { system, slaves, values, in_vrs, in_vals, fresh: true, reference: None })
+        Ok(Runner {
+            system,
+            slaves,
+            values,
+            in_vrs,
+            in_vals,
+            fresh: true,
+            reference: None,
+        })
     }
 
     /// The system.
@@ -351,7 +421,9 @@ impl Runner {
         columns.extend(self.system.columns.iter().cloned());
         let mut result = RunResult {
             columns,
-            data: Vec::with_capacity((self.system.config.n_steps() + 1) * (self.system.columns.len() + 1)),
+            data: Vec::with_capacity(
+                (self.system.config.n_steps() + 1) * (self.system.columns.len() + 1),
+            ),
             complete: false,
             stopped_by_observer: false,
             error: None,
@@ -426,7 +498,12 @@ impl Runner {
         let mut samples = Vec::with_capacity(n + 1);
         for k in 0..=n {
             let t = t0 + k as f64 * h;
-            let r = traj.joint_reference(&kin, t).map_err(|e| Error::Reference { time: t, message: e.to_string() })?;
+            let r = traj
+                .joint_reference(&kin, t)
+                .map_err(|e| Error::Reference {
+                    time: t,
+                    message: e.to_string(),
+                })?;
             samples.push([r.q.x, r.q.y, r.q.z, r.qd.x, r.qd.y, r.qd.z]);
         }
         self.reference = Some((geometry, samples));

@@ -66,8 +66,10 @@ impl DirectLoop {
 
     fn run_inner(&self, data: &mut Vec<f64>) -> Result<()> {
         let lib = |m: String| Error::config("direct loop", m);
-        let mut controller = SampledController::new(self.controller).map_err(|e| lib(e.to_string()))?;
-        let mut plant = Plant::new(self.robot, self.initial, self.h_max).map_err(|e| lib(e.to_string()))?;
+        let mut controller =
+            SampledController::new(self.controller).map_err(|e| lib(e.to_string()))?;
+        let mut plant =
+            Plant::new(self.robot, self.initial, self.h_max).map_err(|e| lib(e.to_string()))?;
         let kin = Kinematics::new(&self.robot);
         let traj = PaperTrajectory::default();
         let h = self.step;
@@ -75,7 +77,10 @@ impl DirectLoop {
             let t = k as f64 * h;
             let r = traj
                 .joint_reference(&kin, t)
-                .map_err(|e| Error::Reference { time: t, message: e.to_string() })?;
+                .map_err(|e| Error::Reference {
+                    time: t,
+                    message: e.to_string(),
+                })?;
             let s = plant.state;
             let inputs = ControllerInputs {
                 q_ref: [r.q.x, r.q.y, r.q.z],
@@ -83,7 +88,9 @@ impl DirectLoop {
                 q: s.q,
                 qd: s.qd,
             };
-            let out = controller.sample(&inputs, h).map_err(|e| lib(e.to_string()))?;
+            let out = controller
+                .sample(&inputs, h)
+                .map_err(|e| lib(e.to_string()))?;
             let x = plant.platform_position().map_err(|e| lib(e.to_string()))?;
             data.push(t);
             data.extend_from_slice(&s.q);

@@ -1,10 +1,10 @@
 //! # master: an FMI 2.0 co-simulation master for the paper's closed loop and beyond
+pub mod cosim;
+pub mod direct;
 pub mod error;
 pub mod fmu;
 pub mod logcapture;
-pub mod system;
-pub mod cosim;
-pub mod direct;
 pub mod objectives;
 pub mod output;
+pub mod system;
 pub use error::{Error, Result};

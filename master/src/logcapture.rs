@@ -44,12 +44,9 @@ impl log::Log for Capture {
 
 fn capture() -> &'static Capture {
     static CAPTURE: OnceLock<Capture> = OnceLock::new();
-    CAPTURE.get_or_init(|| {
-        let c = Capture {
-            messages: Mutex::new(HashMap::new()),
-            echo: AtomicBool::new(false),
-        };
-        c
+    CAPTURE.get_or_init(|| Capture {
+        messages: Mutex::new(HashMap::new()),
+        echo: AtomicBool::new(false),
     })
 }
 

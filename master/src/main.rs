@@ -85,7 +85,10 @@ fn load_system(args: &SystemArgs) -> Result<SystemConfig> {
             let dir = fmu_dir(&args.fmu_dir);
             let config = SystemConfig::paper(&dir);
             if config.fmu.iter().any(|f| !config.fmu_path(f).is_file()) {
-                eprintln!("master: building and packing the FMUs into {}", dir.display());
+                eprintln!(
+                    "master: building and packing the FMUs into {}",
+                    dir.display()
+                );
                 fmu_pack::build_and_pack_all(&dir)?;
             }
             config
@@ -127,7 +130,11 @@ fn simulate(args: &SystemArgs, out: &Path) -> Result<bool> {
         complete: run.complete,
         error: run.error.as_ref().map(|e| e.to_string()),
         rows,
-        stop_time_reached: if rows > 0 { run.row(rows - 1)[0] } else { f64::NAN },
+        stop_time_reached: if rows > 0 {
+            run.row(rows - 1)[0]
+        } else {
+            f64::NAN
+        },
         f1: objectives.map(|o| o.f1),
         f2: objectives.map(|o| o.f2),
         rmse: objectives.map(|o| o.rmse),
@@ -150,29 +157,44 @@ fn simulate(args: &SystemArgs, out: &Path) -> Result<bool> {
         let partial = if run.complete { "" } else { " (partial run)" };
         println!("f1 (ITAE)        = {:.6}{partial}", o.f1);
         println!("f2 (mean |tau|)  = {:.6} N m{partial}", o.f2);
-        println!("RMSE per joint   = {:.6e} {:.6e} {:.6e} rad", o.rmse[0], o.rmse[1], o.rmse[2]);
+        println!(
+            "RMSE per joint   = {:.6e} {:.6e} {:.6e} rad",
+            o.rmse[0], o.rmse[1], o.rmse[2]
+        );
     }
-    println!("wrote {} ({rows} rows) and {}", out.display(), json.display());
+    println!(
+        "wrote {} ({rows} rows) and {}",
+        out.display(),
+        json.display()
+    );
     Ok(run.complete)
 }
 
 fn reference(out: &Path, step: f64, stop_time: f64) -> Result<()> {
     if !(step > 0.0 && stop_time > 0.0) {
-        return Err(Error::config("reference", "step and stop time must be positive"));
+        return Err(Error::config(
+            "reference",
+            "step and stop time must be positive",
+        ));
     }
     let kin = delta::Kinematics::default();
     let traj = delta::PaperTrajectory::default();
     let n = (stop_time / step).round() as usize;
-    let columns: Vec<String> = ["time", "q_ref_1", "q_ref_2", "q_ref_3", "qd_ref_1", "qd_ref_2", "qd_ref_3"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let columns: Vec<String> = [
+        "time", "q_ref_1", "q_ref_2", "q_ref_3", "qd_ref_1", "qd_ref_2", "qd_ref_3",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
     let mut data = Vec::with_capacity((n + 1) * 7);
     for k in 0..=n {
         let t = k as f64 * step;
         let r = traj
             .joint_reference(&kin, t)
-            .map_err(|e| Error::Reference { time: t, message: e.to_string() })?;
+            .map_err(|e| Error::Reference {
+                time: t,
+                message: e.to_string(),
+            })?;
         data.extend_from_slice(&[t, r.q.x, r.q.y, r.q.z, r.qd.x, r.qd.y, r.qd.z]);
     }
     output::write_csv(out, &columns, &data)?;
@@ -183,8 +205,12 @@ fn reference(out: &Path, step: f64, stop_time: f64) -> Result<()> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Simulate { system, out } => simulate(system, out).map(|complete| complete),
-        Command::Reference { out, step, stop_time } => reference(out, *step, *stop_time).map(|()| true),
+        Command::Simulate { system, out } => simulate(system, out),
+        Command::Reference {
+            out,
+            step,
+            stop_time,
+        } => reference(out, *step, *stop_time).map(|()| true),
         Command::System => {
             print!("{PAPER_SYSTEM}");
             Ok(true)

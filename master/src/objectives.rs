@@ -23,7 +23,11 @@ impl ObjectiveColumns {
     /// Finds `q_i`, `q_ref_i`, `tau_i` among `columns` (time first).
     pub fn find(columns: &[String]) -> Option<Self> {
         let idx = |name: String| columns.iter().position(|c| *c == name);
-        let mut out = ObjectiveColumns { q: [0; 3], q_ref: [0; 3], tau: [0; 3] };
+        let mut out = ObjectiveColumns {
+            q: [0; 3],
+            q_ref: [0; 3],
+            tau: [0; 3],
+        };
         for i in 0..3 {
             out.q[i] = idx(format!("q_{}", i + 1))?;
             out.q_ref[i] = idx(format!("q_ref_{}", i + 1))?;

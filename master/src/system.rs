@@ -185,7 +185,10 @@ impl SystemConfig {
         if !(self.step.is_finite() && self.step > 0.0) {
             return bad(format!("step = {} must be positive", self.step));
         }
-        if !(self.start_time.is_finite() && self.stop_time.is_finite() && self.stop_time > self.start_time) {
+        if !(self.start_time.is_finite()
+            && self.stop_time.is_finite()
+            && self.stop_time > self.start_time)
+        {
             return bad(format!(
                 "stop_time = {} must be after start_time = {}",
                 self.stop_time, self.start_time
@@ -196,7 +199,10 @@ impl SystemConfig {
         }
         for (i, f) in self.fmu.iter().enumerate() {
             if f.name == "reference" || f.name.contains('.') || f.name.is_empty() {
-                return bad(format!("FMU name \"{}\" is reserved or contains a dot", f.name));
+                return bad(format!(
+                    "FMU name \"{}\" is reserved or contains a dot",
+                    f.name
+                ));
             }
             if self.fmu[..i].iter().any(|g| g.name == f.name) {
                 return bad(format!("two FMUs are named \"{}\"", f.name));
@@ -205,7 +211,10 @@ impl SystemConfig {
         if let Some(r) = &self.reference
             && r.trajectory != "paper"
         {
-            return bad(format!("unknown reference trajectory \"{}\" (known: paper)", r.trajectory));
+            return bad(format!(
+                "unknown reference trajectory \"{}\" (known: paper)",
+                r.trajectory
+            ));
         }
         Ok(())
     }
@@ -228,15 +237,24 @@ impl SystemConfig {
     pub fn apply(&mut self, overrides: &[Override]) -> Result<()> {
         for o in overrides {
             if o.fmu == "master" {
-                let v: f64 = o
-                    .value
-                    .parse()
-                    .map_err(|_| Error::config("--set", format!("master.{} = {:?} is not a number", o.var, o.value)))?;
+                let v: f64 = o.value.parse().map_err(|_| {
+                    Error::config(
+                        "--set",
+                        format!("master.{} = {:?} is not a number", o.var, o.value),
+                    )
+                })?;
                 match o.var.as_str() {
                     "step" => self.step = v,
                     "stop_time" => self.stop_time = v,
                     "start_time" => self.start_time = v,
-                    other => return Err(Error::config("--set", format!("unknown master setting \"{other}\" (step, stop_time, start_time)"))),
+                    other => {
+                        return Err(Error::config(
+                            "--set",
+                            format!(
+                                "unknown master setting \"{other}\" (step, stop_time, start_time)"
+                            ),
+                        ));
+                    }
                 }
                 continue;
             }
@@ -244,7 +262,9 @@ impl SystemConfig {
                 .fmu
                 .iter_mut()
                 .find(|f| f.name == o.fmu)
-                .ok_or_else(|| Error::config("--set", format!("no FMU named \"{}\" in the system", o.fmu)))?;
+                .ok_or_else(|| {
+                    Error::config("--set", format!("no FMU named \"{}\" in the system", o.fmu))
+                })?;
             let value = parse_value(&o.value);
             f.parameters.insert(o.var.clone(), value);
         }

@@ -15,7 +15,10 @@ fn paper_system() -> Arc<System> {
 
 fn max_diff(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 #[test]
@@ -33,10 +36,22 @@ fn fmi_loop_equals_direct_loop_to_1e_12() {
 
     // With other gains, another reducer and alpha, through parameters set per run.
     let set = [
-        (system.parameter("controller.alpha").unwrap(), ParamValue::Real(0.3)),
-        (system.parameter("controller.Kp").unwrap(), ParamValue::Real(20.0)),
-        (system.parameter("controller.Ki").unwrap(), ParamValue::Real(1.0)),
-        (system.parameter("controller.type_reducer").unwrap(), ParamValue::Integer(2)),
+        (
+            system.parameter("controller.alpha").unwrap(),
+            ParamValue::Real(0.3),
+        ),
+        (
+            system.parameter("controller.Kp").unwrap(),
+            ParamValue::Real(20.0),
+        ),
+        (
+            system.parameter("controller.Ki").unwrap(),
+            ParamValue::Real(1.0),
+        ),
+        (
+            system.parameter("controller.type_reducer").unwrap(),
+            ParamValue::Integer(2),
+        ),
     ];
     let fmi = runner.run(&set, &mut |_, _| StepControl::Continue);
     let mut direct = DirectLoop::default();
@@ -46,7 +61,10 @@ fn fmi_loop_equals_direct_loop_to_1e_12() {
     direct.controller.type_reducer = 2;
     let direct = direct.run();
     let d = max_diff(&fmi.data, &direct.data);
-    assert!(d <= 1e-12, "FMI and direct loops differ by {d} with modified parameters");
+    assert!(
+        d <= 1e-12,
+        "FMI and direct loops differ by {d} with modified parameters"
+    );
 }
 
 #[test]
@@ -63,13 +81,20 @@ fn reset_between_runs_reproduces_the_run_and_threads_do_not_interfere() {
             let system = Arc::clone(&system);
             std::thread::spawn(move || {
                 let mut r = Runner::new(system).unwrap();
-                r.run(&[(kp, ParamValue::Real(k))], &mut |_, _| StepControl::Continue).data
+                r.run(&[(kp, ParamValue::Real(k))], &mut |_, _| {
+                    StepControl::Continue
+                })
+                .data
             })
         })
         .collect();
     let parallel: Vec<Vec<f64>> = handles.into_iter().map(|h| h.join().unwrap()).collect();
-    let seq30 = runner.run(&[(kp, ParamValue::Real(30.0))], &mut |_, _| StepControl::Continue);
-    let seq10 = runner.run(&[(kp, ParamValue::Real(10.0))], &mut |_, _| StepControl::Continue);
+    let seq30 = runner.run(&[(kp, ParamValue::Real(30.0))], &mut |_, _| {
+        StepControl::Continue
+    });
+    let seq10 = runner.run(&[(kp, ParamValue::Real(10.0))], &mut |_, _| {
+        StepControl::Continue
+    });
     assert_eq!(parallel[0], seq10.data);
     assert_eq!(parallel[1], seq30.data);
     assert_ne!(seq10.data, seq30.data);
@@ -93,7 +118,13 @@ fn the_paper_loop_tracks_with_the_default_gains() {
 fn an_observer_can_stop_a_run_early() {
     let system = paper_system();
     let mut runner = Runner::new(system).unwrap();
-    let run = runner.run(&[], &mut |k, _| if k == 99 { StepControl::Stop } else { StepControl::Continue });
+    let run = runner.run(&[], &mut |k, _| {
+        if k == 99 {
+            StepControl::Stop
+        } else {
+            StepControl::Continue
+        }
+    });
     assert!(!run.complete && run.stopped_by_observer && run.error.is_none());
     assert_eq!(run.n_rows(), 100);
 }
@@ -104,8 +135,12 @@ fn jacobi_applies_the_torque_one_step_later() {
     let mut config = system.config().clone();
     config.algorithm = master::system::Algorithm::Jacobi;
     let jacobi = Arc::new(System::new(config).unwrap());
-    let gs = Runner::new(system).unwrap().run(&[], &mut |_, _| StepControl::Continue);
-    let j = Runner::new(jacobi).unwrap().run(&[], &mut |_, _| StepControl::Continue);
+    let gs = Runner::new(system)
+        .unwrap()
+        .run(&[], &mut |_, _| StepControl::Continue);
+    let j = Runner::new(jacobi)
+        .unwrap()
+        .run(&[], &mut |_, _| StepControl::Continue);
     assert!(j.complete);
     let c = gs.columns.iter().position(|c| c == "q_1").unwrap();
     // Same start, then the loops drift apart a little but both track.

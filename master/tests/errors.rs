@@ -17,7 +17,10 @@ fn paper_with(edit: impl FnOnce(&mut SystemConfig)) -> SystemConfig {
 }
 
 fn error_of(config: SystemConfig) -> String {
-    System::new(config).map(|_| ()).expect_err("the system must be refused").to_string()
+    System::new(config)
+        .map(|_| ())
+        .expect_err("the system must be refused")
+        .to_string()
 }
 
 /// Copies an .fmu with its modelDescription.xml passed through `edit`.
@@ -32,7 +35,8 @@ fn edited_fmu(src: &Path, dst: &Path, edit: impl Fn(String) -> String) {
         if name == "modelDescription.xml" {
             bytes = edit(String::from_utf8(bytes).unwrap()).into_bytes();
         }
-        out.start_file(name, zip::write::SimpleFileOptions::default()).unwrap();
+        out.start_file(name, zip::write::SimpleFileOptions::default())
+            .unwrap();
         out.write_all(&bytes).unwrap();
     }
     out.finish().unwrap();
@@ -47,18 +51,29 @@ fn missing_corrupt_and_wrong_fmus_are_refused_naming_the_file() {
     let dir = common::scratch("errors-fmus");
     let missing = dir.join("nowhere.fmu");
     let e = error_of(with_plant_at(missing.clone()));
-    assert!(e.contains("nowhere.fmu") && e.contains("no such FMU file"), "{e}");
+    assert!(
+        e.contains("nowhere.fmu") && e.contains("no such FMU file"),
+        "{e}"
+    );
 
     let corrupt = dir.join("corrupt.fmu");
     std::fs::write(&corrupt, b"this is not a zip archive").unwrap();
     let e = error_of(with_plant_at(corrupt));
-    assert!(e.contains("corrupt.fmu") && e.contains("not a readable FMU archive"), "{e}");
+    assert!(
+        e.contains("corrupt.fmu") && e.contains("not a readable FMU archive"),
+        "{e}"
+    );
 
     let plant = common::fmu_dir().join("delta_robot.fmu");
     let fmi3 = dir.join("fmi3.fmu");
-    edited_fmu(&plant, &fmi3, |x| x.replace("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\""));
+    edited_fmu(&plant, &fmi3, |x| {
+        x.replace("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"")
+    });
     let e = error_of(with_plant_at(fmi3));
-    assert!(e.contains("fmi3.fmu") && e.contains("fmiVersion is \"3.0\""), "{e}");
+    assert!(
+        e.contains("fmi3.fmu") && e.contains("fmiVersion is \"3.0\""),
+        "{e}"
+    );
 
     let me_only = dir.join("me_only.fmu");
     edited_fmu(&plant, &me_only, |x| {
@@ -67,36 +82,72 @@ fn missing_corrupt_and_wrong_fmus_are_refused_naming_the_file() {
         format!("{}{}", &x[..start], &x[end..])
     });
     let e = error_of(with_plant_at(me_only));
-    assert!(e.contains("me_only.fmu") && e.contains("does not offer Co-Simulation"), "{e}");
+    assert!(
+        e.contains("me_only.fmu") && e.contains("does not offer Co-Simulation"),
+        "{e}"
+    );
 }
 
 #[test]
 fn bad_connections_name_the_variable() {
-    let e = error_of(paper_with(|c| c.connection[0].to = "controller.q_ref_9".into()));
+    let e = error_of(paper_with(|c| {
+        c.connection[0].to = "controller.q_ref_9".into()
+    }));
     assert!(e.contains("has no variable named \"q_ref_9\""), "{e}");
     let e = error_of(paper_with(|c| c.connection[12].to = "plant.m_arm".into()));
-    assert!(e.contains("\"plant.m_arm\" is a parameter variable, not an input"), "{e}");
-    let e = error_of(paper_with(|c| c.connection[6].from = "controller.q_1".into()));
-    assert!(e.contains("\"controller.q_1\" is a input variable, not an output") || e.contains("not an output"), "{e}");
+    assert!(
+        e.contains("\"plant.m_arm\" is a parameter variable, not an input"),
+        "{e}"
+    );
     let e = error_of(paper_with(|c| {
-        c.fmu[0].parameters.insert("mode".into(), toml::Value::Float(0.5));
+        c.connection[6].from = "controller.q_1".into()
+    }));
+    assert!(
+        e.contains("\"controller.q_1\" is a input variable, not an output")
+            || e.contains("not an output"),
+        "{e}"
+    );
+    let e = error_of(paper_with(|c| {
+        c.fmu[0]
+            .parameters
+            .insert("mode".into(), toml::Value::Float(0.5));
     }));
     assert!(e.contains("controller.mode is of type Integer"), "{e}");
-    let e = error_of(paper_with(|c| c.connection[1].from = "plant.nonsense".into()));
+    let e = error_of(paper_with(|c| {
+        c.connection[1].from = "plant.nonsense".into()
+    }));
     assert!(e.contains("no variable named \"nonsense\""), "{e}");
     let e = error_of(paper_with(|c| c.connection[2].to = "robot.tau_1".into()));
     assert!(e.contains("no FMU named \"robot\""), "{e}");
-    let e = error_of(paper_with(|c| c.connection[3].to = "controller.q_ref_1".into()));
+    let e = error_of(paper_with(|c| {
+        c.connection[3].to = "controller.q_ref_1".into()
+    }));
     assert!(e.contains("connected twice"), "{e}");
     // A type mismatch between an output and an input of another type.
     let bad = "start_time = 0.0\nstop_time = 1.0\nstep = 0.001\n[[fmu]]\nname = \"c\"\npath = \"it2flc_controller.fmu\"\n[[fmu]]\nname = \"p\"\npath = \"delta_robot.fmu\"\n[[connection]]\nfrom = \"p.q_1\"\nto = \"c.mode\"\n";
-    let config = SystemConfig::parse(bad, Origin { label: "bad.toml".into(), base_dir: common::fmu_dir() }).unwrap();
+    let config = SystemConfig::parse(
+        bad,
+        Origin {
+            label: "bad.toml".into(),
+            base_dir: common::fmu_dir(),
+        },
+    )
+    .unwrap();
     let e = error_of(config);
-    assert!(e.contains("bad.toml") && (e.contains("not an input") || e.contains("type")), "{e}");
+    assert!(
+        e.contains("bad.toml") && (e.contains("not an input") || e.contains("type")),
+        "{e}"
+    );
     // Syntax and unknown keys in a file are reported with the file name.
-    let e = SystemConfig::parse("stop_time = 1\nstep = 0.1\nfmus = []\n", Origin { label: "typo.toml".into(), base_dir: ".".into() })
-        .unwrap_err()
-        .to_string();
+    let e = SystemConfig::parse(
+        "stop_time = 1\nstep = 0.1\nfmus = []\n",
+        Origin {
+            label: "typo.toml".into(),
+            base_dir: ".".into(),
+        },
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("typo.toml") && e.contains("fmus"), "{e}");
 }
 
@@ -106,11 +157,19 @@ fn an_fmu_error_mid_run_stops_with_its_message_and_keeps_the_partial_result() {
     let ku = system.parameter("controller.Ku").unwrap();
     let mut runner = Runner::new(Arc::clone(&system)).unwrap();
     // Without torque the robot falls out of its workspace: the plant returns fmi2Error.
-    let run = runner.run(&[(ku, ParamValue::Real(0.0))], &mut |_, _| StepControl::Continue);
+    let run = runner.run(&[(ku, ParamValue::Real(0.0))], &mut |_, _| {
+        StepControl::Continue
+    });
     assert!(!run.complete);
     let e = run.error.as_ref().unwrap().to_string();
-    assert!(e.contains("FMU \"plant\": fmi2DoStep returned fmi2Error"), "{e}");
-    assert!(e.contains("workspace") || e.contains("singular"), "the FMU's message is shown: {e}");
+    assert!(
+        e.contains("FMU \"plant\": fmi2DoStep returned fmi2Error"),
+        "{e}"
+    );
+    assert!(
+        e.contains("workspace") || e.contains("singular"),
+        "the FMU's message is shown: {e}"
+    );
     assert!(run.n_rows() > 10 && run.n_rows() < 4001, "{}", run.n_rows());
     assert!(run.data.iter().all(|x| x.is_finite()));
     // The runner recovers with reset for the next run.
@@ -141,7 +200,11 @@ fn the_command_line_marks_a_failed_run_incomplete_and_writes_whole_files() {
     assert_eq!(rows as u64, summary["rows"].as_u64().unwrap());
     assert!(csv.ends_with('\n'));
     // No temporary files are left behind.
-    let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).filter(|e| e.file_name().to_string_lossy().ends_with(".tmp")).collect();
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
     assert!(leftovers.is_empty());
     // Unknown parameter names on the command line are named.
     let bad = std::process::Command::new(env!("CARGO_BIN_EXE_master"))
