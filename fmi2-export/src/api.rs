@@ -21,6 +21,7 @@ use crate::logger::{Category, Logger};
 use crate::model::Fmi2Model;
 use crate::state::{Function, State, allowed};
 use crate::types::*;
+use crate::vars::TypeKind;
 use crate::xml;
 
 /// Relative tolerance for matching `currentCommunicationPoint` with the instance's time.
@@ -494,7 +495,7 @@ pub unsafe fn reset<M: Fmi2Model>(c: Fmi2Component) -> Fmi2Status {
 }
 
 macro_rules! getter {
-    ($(#[$doc:meta])* $fn_name:ident, $function:ident, $c_ty:ty, $type_name:literal, |$inst:ident, $vr:ident| $get:expr) => {
+    ($(#[$doc:meta])* $fn_name:ident, $function:ident, $c_ty:ty, $kind:ident, |$inst:ident, $vr:ident| $get:expr) => {
         $(#[$doc])*
         ///
         /// # Safety
@@ -515,7 +516,7 @@ macro_rules! getter {
                         let vrs = slice(vr, nvr, "vr")?;
                         let values = slice_mut(value, nvr, "value")?;
                         for (&$vr, v) in vrs.iter().zip(values.iter_mut()) {
-                            let spec = $inst.variable($vr, $type_name)?;
+                            let spec = $inst.variable($vr, TypeKind::$kind)?;
                             *v = ($get).map_err(|e| {
                                 Failure::from(e).with_context(spec.name)
                             })?;
@@ -537,7 +538,7 @@ impl Failure {
 
 getter!(
     /// `fmi2GetReal`: every value returned is finite, else `fmi2Error` naming the variable.
-    get_real, GetReal, Fmi2Real, "Real", |inst, vr| {
+    get_real, GetReal, Fmi2Real, Real, |inst, vr| {
         inst.model.get_real(vr).and_then(|x| {
             if x.is_finite() {
                 Ok(x)
@@ -549,11 +550,11 @@ getter!(
 );
 getter!(
     /// `fmi2GetInteger`.
-    get_integer, GetInteger, Fmi2Integer, "Integer", |inst, vr| inst.model.get_integer(vr)
+    get_integer, GetInteger, Fmi2Integer, Integer, |inst, vr| inst.model.get_integer(vr)
 );
 getter!(
     /// `fmi2GetBoolean`.
-    get_boolean, GetBoolean, Fmi2Boolean, "Boolean", |inst, vr| {
+    get_boolean, GetBoolean, Fmi2Boolean, Boolean, |inst, vr| {
         inst.model.get_boolean(vr).map(|b| if b { FMI2_TRUE } else { FMI2_FALSE })
     }
 );
@@ -578,7 +579,7 @@ pub unsafe fn get_string<M: Fmi2Model>(
                 let vrs = slice(vr, nvr, "vr")?;
                 let _ = slice_mut(value, nvr, "value")?;
                 for &r in vrs {
-                    inst.variable(r, "String")?;
+                    inst.variable(r, TypeKind::String)?;
                 }
                 Ok(Fmi2Status::Ok)
             },
@@ -587,7 +588,7 @@ pub unsafe fn get_string<M: Fmi2Model>(
 }
 
 macro_rules! setter {
-    ($(#[$doc:meta])* $fn_name:ident, $function:ident, $c_ty:ty, $type_name:literal, |$inst:ident, $vr:ident, $v:ident| $set:expr) => {
+    ($(#[$doc:meta])* $fn_name:ident, $function:ident, $c_ty:ty, $kind:ident, |$inst:ident, $vr:ident, $v:ident| $set:expr) => {
         $(#[$doc])*
         ///
         /// # Safety
@@ -614,7 +615,7 @@ macro_rules! setter {
                         let vrs = slice(vr, nvr, "vr")?;
                         let values = slice(value, nvr, "value")?;
                         for (&$vr, &$v) in vrs.iter().zip(values.iter()) {
-                            let spec = $inst.variable($vr, $type_name)?;
+                            let spec = $inst.variable($vr, TypeKind::$kind)?;
                             $inst.check_settable(spec)?;
                             ($set).map_err(|e| Failure::from(e).with_context(spec.name))?;
                         }
@@ -628,7 +629,7 @@ macro_rules! setter {
 
 setter!(
     /// `fmi2SetReal`: NaN and infinite values are rejected with `fmi2Error` naming the variable.
-    set_real, SetReal, Fmi2Real, "Real", |inst, vr, v| {
+    set_real, SetReal, Fmi2Real, Real, |inst, vr, v| {
         if v.is_finite() {
             inst.model.set_real(vr, v)
         } else {
@@ -638,11 +639,11 @@ setter!(
 );
 setter!(
     /// `fmi2SetInteger`.
-    set_integer, SetInteger, Fmi2Integer, "Integer", |inst, vr, v| inst.model.set_integer(vr, v)
+    set_integer, SetInteger, Fmi2Integer, Integer, |inst, vr, v| inst.model.set_integer(vr, v)
 );
 setter!(
     /// `fmi2SetBoolean`.
-    set_boolean, SetBoolean, Fmi2Boolean, "Boolean", |inst, vr, v| {
+    set_boolean, SetBoolean, Fmi2Boolean, Boolean, |inst, vr, v| {
         inst.model.set_boolean(vr, v != FMI2_FALSE)
     }
 );
@@ -667,7 +668,7 @@ pub unsafe fn set_string<M: Fmi2Model>(
                 let vrs = slice(vr, nvr, "vr")?;
                 let _ = slice(value, nvr, "value")?;
                 for &r in vrs {
-                    inst.variable(r, "String")?;
+                    inst.variable(r, TypeKind::String)?;
                 }
                 Ok(Fmi2Status::Ok)
             },

@@ -4,7 +4,7 @@ use crate::logger::{Category, Logger};
 use crate::model::{Fmi2Model, ModelError};
 use crate::state::State;
 use crate::types::Fmi2Status;
-use crate::vars::{Causality, ScalarType, VarSpec, Variability};
+use crate::vars::{Causality, ScalarType, TypeKind, VarSpec, Variability};
 
 /// The interface an instance was created for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -134,16 +134,17 @@ impl<M: Fmi2Model> Instance<M> {
     }
 
     /// The variable of a value reference, checked against the expected type.
-    pub fn variable(&self, vr: u32, expected: &str) -> CallResult<&'static VarSpec> {
+    pub fn variable(&self, vr: u32, expected: TypeKind) -> CallResult<&'static VarSpec> {
         let spec = M::VARIABLES
             .get(vr as usize)
             .filter(|s| s.vr == vr)
             .ok_or_else(|| Failure::error(format!("unknown value reference {vr}")))?;
-        if spec.ty.name() != expected {
+        if spec.ty.kind() != expected {
             return Err(Failure::error(format!(
-                "variable \"{}\" (value reference {vr}) is of type {}, not {expected}",
+                "variable \"{}\" (value reference {vr}) is of type {}, not {}",
                 spec.name,
-                spec.ty.name()
+                spec.ty.name(),
+                expected.name()
             )));
         }
         Ok(spec)

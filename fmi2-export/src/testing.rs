@@ -177,7 +177,7 @@ pub struct InProcess<M: Fmi2Model> {
 }
 
 use crate::api;
-use crate::types::{Fmi2Status, FMI2_CO_SIMULATION, FMI2_MODEL_EXCHANGE};
+use crate::types::{FMI2_CO_SIMULATION, FMI2_MODEL_EXCHANGE, Fmi2Status};
 
 impl<M: Fmi2Model> InProcess<M> {
     /// Instantiates for Co-Simulation (`co_simulation`) or Model Exchange, with debug logging
@@ -186,21 +186,41 @@ impl<M: Fmi2Model> InProcess<M> {
         let log = Box::new(LogRecorder::default());
         let callbacks = log.callbacks();
         let guid = crate::logger::to_cstring(&crate::xml::guid::<M>());
-        let ty = if co_simulation { FMI2_CO_SIMULATION } else { FMI2_MODEL_EXCHANGE };
+        let ty = if co_simulation {
+            FMI2_CO_SIMULATION
+        } else {
+            FMI2_MODEL_EXCHANGE
+        };
         // SAFETY: every pointer is valid for the call; the layer copies the callbacks, whose
         // environment (the boxed recorder) lives as long as the returned value.
         let component = unsafe {
-            api::instantiate::<M>(c"test".as_ptr(), ty, guid.as_ptr(), std::ptr::null(), &callbacks, 0, i32::from(logging_on))
+            api::instantiate::<M>(
+                c"test".as_ptr(),
+                ty,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &callbacks,
+                0,
+                i32::from(logging_on),
+            )
         };
         if component.is_null() {
             return Err(log.entries());
         }
-        Ok(InProcess { component, log, _model: std::marker::PhantomData })
+        Ok(InProcess {
+            component,
+            log,
+            _model: std::marker::PhantomData,
+        })
     }
 
     /// The last logged message.
     pub fn last_message(&self) -> String {
-        self.log.entries().last().map(|e| e.2.clone()).unwrap_or_default()
+        self.log
+            .entries()
+            .last()
+            .map(|e| e.2.clone())
+            .unwrap_or_default()
     }
 
     /// fmi2SetupExperiment without tolerance or stop time.
@@ -245,8 +265,14 @@ impl<M: Fmi2Model> InProcess<M> {
     pub fn get_real(&mut self, vrs: &[u32]) -> Result<Vec<f64>, Fmi2Status> {
         let mut values = vec![0.0; vrs.len()];
         // SAFETY: both arrays hold vrs.len() elements; the component is alive.
-        let s = unsafe { api::get_real::<M>(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
-        if s == Fmi2Status::Ok { Ok(values) } else { Err(s) }
+        let s = unsafe {
+            api::get_real::<M>(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
+        };
+        if s == Fmi2Status::Ok {
+            Ok(values)
+        } else {
+            Err(s)
+        }
     }
 
     /// fmi2SetInteger.
@@ -260,8 +286,14 @@ impl<M: Fmi2Model> InProcess<M> {
     pub fn get_integer(&mut self, vrs: &[u32]) -> Result<Vec<i32>, Fmi2Status> {
         let mut values = vec![0; vrs.len()];
         // SAFETY: both arrays hold vrs.len() elements; the component is alive.
-        let s = unsafe { api::get_integer::<M>(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
-        if s == Fmi2Status::Ok { Ok(values) } else { Err(s) }
+        let s = unsafe {
+            api::get_integer::<M>(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
+        };
+        if s == Fmi2Status::Ok {
+            Ok(values)
+        } else {
+            Err(s)
+        }
     }
 
     /// fmi2DoStep.
@@ -328,7 +360,12 @@ impl<M: Fmi2Model> InProcess<M> {
             }
             let s = api::serialized_fmu_state_size::<M>(self.component, state, &mut size);
             let mut bytes = vec![0u8; size];
-            let s2 = api::serialize_fmu_state::<M>(self.component, state, bytes.as_mut_ptr() as *mut _, size);
+            let s2 = api::serialize_fmu_state::<M>(
+                self.component,
+                state,
+                bytes.as_mut_ptr() as *mut _,
+                size,
+            );
             api::free_fmu_state::<M>(self.component, &mut state);
             if s != Fmi2Status::Ok || s2 != Fmi2Status::Ok {
                 return Err(s.max(s2));
@@ -342,7 +379,12 @@ impl<M: Fmi2Model> InProcess<M> {
         let mut state: crate::types::Fmi2FmuState = std::ptr::null_mut();
         // SAFETY: bytes holds bytes.len() bytes; out-pointer to a local; the component is alive.
         unsafe {
-            let s = api::deserialize_fmu_state::<M>(self.component, bytes.as_ptr() as *const _, bytes.len(), &mut state);
+            let s = api::deserialize_fmu_state::<M>(
+                self.component,
+                bytes.as_ptr() as *const _,
+                bytes.len(),
+                &mut state,
+            );
             if s != Fmi2Status::Ok {
                 return s;
             }

@@ -79,6 +79,31 @@ impl Initial {
     }
 }
 
+/// The FMI 2.0 type of a variable, without start value (what a get/set function handles).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum TypeKind {
+    /// Real
+    Real,
+    /// Integer
+    Integer,
+    /// Boolean
+    Boolean,
+    /// String (no variable of this layer's models has it)
+    String,
+}
+
+impl TypeKind {
+    /// The type name in the XML and in messages.
+    pub const fn name(self) -> &'static str {
+        match self {
+            TypeKind::Real => "Real",
+            TypeKind::Integer => "Integer",
+            TypeKind::Boolean => "Boolean",
+            TypeKind::String => "String",
+        }
+    }
+}
+
 /// The FMI 2.0 scalar type of a variable, with its start value if it has one.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ScalarType {
@@ -97,6 +122,15 @@ impl ScalarType {
             ScalarType::Real(_) => "Real",
             ScalarType::Integer(_) => "Integer",
             ScalarType::Boolean(_) => "Boolean",
+        }
+    }
+
+    /// The type without start value.
+    pub const fn kind(&self) -> TypeKind {
+        match self {
+            ScalarType::Real(_) => TypeKind::Real,
+            ScalarType::Integer(_) => TypeKind::Integer,
+            ScalarType::Boolean(_) => TypeKind::Boolean,
         }
     }
 

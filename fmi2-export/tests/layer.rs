@@ -546,10 +546,7 @@ fn logging_categories_are_honoured() {
         );
         fmi2ExitInitializationMode(c);
         assert!(logged(&log, "initialized, now in state stepComplete"));
-        assert!(
-            log.entries().iter()
-                .all(|(_, cat, _)| cat == "logEvents")
-        );
+        assert!(log.entries().iter().all(|(_, cat, _)| cat == "logEvents"));
         // logCalls traces every call with its arguments.
         assert_eq!(
             fmi2SetDebugLogging(c, FMI2_TRUE, 1, [c"logCalls".as_ptr()].as_ptr()),

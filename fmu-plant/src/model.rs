@@ -25,6 +25,10 @@ pub struct DeltaRobot {
     qd0: [f64; 3],
     tau: [f64; 3],
     initialized: bool,
+    /// Forward kinematics of the current state, computed once per state (x, y, z are read
+    /// together after every step).
+    #[serde(skip)]
+    platform: Option<[f64; 3]>,
 }
 
 fn err(e: impl std::fmt::Display) -> ModelError {
@@ -37,8 +41,16 @@ impl DeltaRobot {
         &self.plant
     }
 
-    fn platform(&self, axis: usize) -> ModelResult<f64> {
-        self.plant.platform_position().map(|x| x[axis]).map_err(err)
+    fn platform(&mut self, axis: usize) -> ModelResult<f64> {
+        let x = match self.platform {
+            Some(x) => x,
+            None => {
+                let x = self.plant.platform_position().map_err(err)?;
+                self.platform = Some(x);
+                x
+            }
+        };
+        Ok(x[axis])
     }
 
     fn robot_param_name(v: Vr) -> &'static str {
@@ -70,6 +82,7 @@ impl Fmi2Model for DeltaRobot {
             qd0: [0.0; 3],
             tau: [0.0; 3],
             initialized: false,
+            platform: None,
         }
     }
 
@@ -99,6 +112,9 @@ impl Fmi2Model for DeltaRobot {
 
     fn set_real(&mut self, r: u32, x: f64) -> ModelResult {
         let v = Vr::from_vr(r).ok_or_else(|| err(format!("unknown value reference {r}")))?;
+        if !matches!(v, Vr::Tau1 | Vr::Tau2 | Vr::Tau3) {
+            self.platform = None;
+        }
         match v {
             Vr::Tau1 | Vr::Tau2 | Vr::Tau3 => self.tau[v as usize - Vr::Tau1 as usize] = x,
             Vr::Q01 | Vr::Q02 | Vr::Q03 => {
@@ -142,10 +158,12 @@ impl Fmi2Model for DeltaRobot {
             ))
         })?;
         self.initialized = true;
+        self.platform = None;
         Ok(())
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> ModelResult {
+        self.platform = None;
         self.plant
             .do_step(self.tau, h)
             .map_err(|e| err(format!("step from t = {t} s failed: {e}")))
@@ -162,6 +180,7 @@ impl Fmi2Model for DeltaRobot {
         let state = PlantState::from_array(a);
         self.plant.check_state(&state).map_err(err)?;
         self.plant.state = state;
+        self.platform = None;
         Ok(())
     }
 
@@ -180,7 +199,10 @@ impl Fmi2Model for DeltaRobot {
 
     fn check_restored(&self) -> ModelResult {
         self.plant.params.validate().map_err(err)?;
-        if self.plant.h_max.is_nan() || self.plant.h_max <= 0.0 || !self.tau.iter().all(|t| t.is_finite()) {
+        if self.plant.h_max.is_nan()
+            || self.plant.h_max <= 0.0
+            || !self.tau.iter().all(|t| t.is_finite())
+        {
             return Err(err("invalid h_max or torque"));
         }
         if self.initialized {

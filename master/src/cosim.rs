@@ -76,7 +76,10 @@ pub struct System {
     inputs: Vec<Vec<(u32, Source)>>,
     reads: Vec<Vec<u32>>,
     columns: Vec<String>,
-    record: Vec<Source>,
+    /// Recorded at `t_k` before any step: (column, source) of the reference and ordinary FMUs.
+    record_at_tk: Vec<(usize, Source)>,
+    /// Recorded after the doStep of each sampled FMU: (column, slot).
+    record_sampled: Vec<Vec<(usize, usize)>>,
     geometry_from: Option<(usize, [u32; 4])>,
     uses_reference: bool,
 }
@@ -235,7 +238,17 @@ impl System {
                 Some((fi, vrs))
             }
         };
-        let sampled = config.fmu.iter().map(|f| f.sampled).collect();
+        let sampled: Vec<bool> = config.fmu.iter().map(|f| f.sampled).collect();
+        let mut record_at_tk = Vec::new();
+        let mut record_sampled = vec![Vec::new(); fmus.len()];
+        for (j, src) in record.iter().enumerate() {
+            match *src {
+                Source::Fmu { fmu, slot } if sampled[fmu] => {
+                    record_sampled[fmu].push((j + 1, slot))
+                }
+                _ => record_at_tk.push((j + 1, *src)),
+            }
+        }
         Ok(System {
             config,
             fmus,
@@ -244,7 +257,8 @@ impl System {
             inputs,
             reads,
             columns,
-            record,
+            record_at_tk,
+            record_sampled,
             geometry_from,
             uses_reference,
         })
@@ -444,8 +458,10 @@ impl Runner {
         }
     }
 
-    fn read(&mut self, i: usize) -> Result<()> {
-        let sys = &self.system;
+    fn read(&mut self, sys: &System, i: usize) -> Result<()> {
+        if sys.reads[i].is_empty() {
+            return Ok(());
+        }
         self.slaves[i].get_real(&sys.reads[i], &mut self.values[i])
     }
 
@@ -463,8 +479,7 @@ impl Runner {
         }
     }
 
-    fn set_inputs(&mut self, i: usize, k: usize) -> Result<()> {
-        let sys = Arc::clone(&self.system);
+    fn set_inputs(&mut self, sys: &System, i: usize, k: usize) -> Result<()> {
         for (j, (_, src)) in sys.inputs[i].iter().enumerate() {
             self.in_vals[i][j] = self.value(*src, k);
         }
@@ -510,17 +525,15 @@ impl Runner {
         Ok(())
     }
 
-    fn record(&self, row: &mut [f64], k: usize, only_fmu: Option<usize>) {
-        for (j, src) in self.system.record.iter().enumerate() {
-            let take = match (*src, only_fmu) {
-                (Source::Fmu { fmu, .. }, Some(f)) => fmu == f,
-                (Source::Fmu { fmu, .. }, None) => !self.system.sampled[fmu],
-                (Source::Reference(_), None) => true,
-                (Source::Reference(_), Some(_)) => false,
-            };
-            if take {
-                row[j + 1] = self.value(*src, k);
-            }
+    fn record_at_tk(&self, sys: &System, row: &mut [f64], k: usize) {
+        for &(col, src) in &sys.record_at_tk {
+            row[col] = self.value(src, k);
+        }
+    }
+
+    fn record_sampled(&self, sys: &System, row: &mut [f64], fmu: usize) {
+        for &(col, slot) in &sys.record_sampled[fmu] {
+            row[col] = self.values[fmu][slot];
         }
     }
 
@@ -553,53 +566,53 @@ impl Runner {
         }
         self.compute_reference()?;
         for i in 0..n_fmus {
-            self.read(i)?;
+            self.read(&sys, i)?;
         }
         for i in 0..n_fmus {
-            self.set_inputs(i, 0)?;
+            self.set_inputs(&sys, i, 0)?;
         }
         for s in &mut self.slaves {
             s.exit_initialization_mode()?;
         }
         for i in 0..n_fmus {
-            self.read(i)?;
+            self.read(&sys, i)?;
         }
         let ncol = result.columns.len();
         let mut row = vec![0.0; ncol];
         for k in 0..=n {
             let t = t0 + k as f64 * h;
             row[0] = t;
-            self.record(&mut row, k, None);
+            self.record_at_tk(&sys, &mut row, k);
             if k == n {
                 for i in (0..n_fmus).filter(|&i| sys.sampled[i]) {
-                    self.set_inputs(i, k)?;
+                    self.set_inputs(&sys, i, k)?;
                     self.slaves[i].do_step(t, h)?;
-                    self.read(i)?;
-                    self.record(&mut row, k, Some(i));
+                    self.read(&sys, i)?;
+                    self.record_sampled(&sys, &mut row, i);
                 }
             } else {
                 match sys.config.algorithm {
                     Algorithm::GaussSeidel => {
                         for i in 0..n_fmus {
-                            self.set_inputs(i, k)?;
+                            self.set_inputs(&sys, i, k)?;
                             self.slaves[i].do_step(t, h)?;
-                            self.read(i)?;
+                            self.read(&sys, i)?;
                             if sys.sampled[i] {
-                                self.record(&mut row, k, Some(i));
+                                self.record_sampled(&sys, &mut row, i);
                             }
                         }
                     }
                     Algorithm::Jacobi => {
                         for i in 0..n_fmus {
-                            self.set_inputs(i, k)?;
+                            self.set_inputs(&sys, i, k)?;
                         }
                         for i in 0..n_fmus {
                             self.slaves[i].do_step(t, h)?;
                         }
                         for i in 0..n_fmus {
-                            self.read(i)?;
+                            self.read(&sys, i)?;
                             if sys.sampled[i] {
-                                self.record(&mut row, k, Some(i));
+                                self.record_sampled(&sys, &mut row, i);
                             }
                         }
                     }

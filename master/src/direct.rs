@@ -46,8 +46,38 @@ impl Default for DirectLoop {
 }
 
 impl DirectLoop {
+    /// The reference samples `[q_ref, qd_ref]` at `t_k = k h`, k = 0..N (with the loop's
+    /// geometry).
+    pub fn reference(&self) -> Result<Vec<[f64; 6]>> {
+        let kin = Kinematics::new(&self.robot);
+        let traj = PaperTrajectory::default();
+        (0..=self.n_steps)
+            .map(|k| {
+                let t = k as f64 * self.step;
+                traj.joint_reference(&kin, t)
+                    .map(|r| [r.q.x, r.q.y, r.q.z, r.qd.x, r.qd.y, r.qd.z])
+                    .map_err(|e| Error::Reference {
+                        time: t,
+                        message: e.to_string(),
+                    })
+            })
+            .collect()
+    }
+
     /// Runs the loop; stops at the first error, returning the rows so far marked incomplete.
     pub fn run(&self) -> RunResult {
+        match self.reference() {
+            Ok(r) => self.run_with_reference(&r),
+            Err(e) => {
+                let mut result = self.run_with_reference(&[]);
+                result.error = Some(e);
+                result
+            }
+        }
+    }
+
+    /// Runs the loop on precomputed reference samples (see [`DirectLoop::reference`]).
+    pub fn run_with_reference(&self, reference: &[[f64; 6]]) -> RunResult {
         let mut columns = vec!["time".to_string()];
         columns.extend(COLUMNS.iter().map(|c| c.to_string()));
         let mut result = RunResult {
@@ -57,34 +87,33 @@ impl DirectLoop {
             stopped_by_observer: false,
             error: None,
         };
-        match self.run_inner(&mut result.data) {
+        match self.run_inner(reference, &mut result.data) {
             Ok(()) => result.complete = true,
             Err(e) => result.error = Some(e),
         }
         result
     }
 
-    fn run_inner(&self, data: &mut Vec<f64>) -> Result<()> {
+    fn run_inner(&self, reference: &[[f64; 6]], data: &mut Vec<f64>) -> Result<()> {
         let lib = |m: String| Error::config("direct loop", m);
         let mut controller =
             SampledController::new(self.controller).map_err(|e| lib(e.to_string()))?;
         let mut plant =
             Plant::new(self.robot, self.initial, self.h_max).map_err(|e| lib(e.to_string()))?;
-        let kin = Kinematics::new(&self.robot);
-        let traj = PaperTrajectory::default();
         let h = self.step;
-        for k in 0..=self.n_steps {
+        if reference.len() != self.n_steps + 1 {
+            return Err(lib(format!(
+                "{} reference samples for {} steps",
+                reference.len(),
+                self.n_steps
+            )));
+        }
+        for (k, r) in reference.iter().enumerate() {
             let t = k as f64 * h;
-            let r = traj
-                .joint_reference(&kin, t)
-                .map_err(|e| Error::Reference {
-                    time: t,
-                    message: e.to_string(),
-                })?;
             let s = plant.state;
             let inputs = ControllerInputs {
-                q_ref: [r.q.x, r.q.y, r.q.z],
-                qd_ref: [r.qd.x, r.qd.y, r.qd.z],
+                q_ref: [r[0], r[1], r[2]],
+                qd_ref: [r[3], r[4], r[5]],
                 q: s.q,
                 qd: s.qd,
             };

@@ -65,6 +65,15 @@ enum Command {
     },
     /// Print the embedded system description (the paper's closed loop) as TOML.
     System,
+    /// Benchmark: the 4 s closed loop through FMI against direct library calls, interleaved in
+    /// one run; prints medians, their ratio and closed loops per second on one core.
+    Bench {
+        #[command(flatten)]
+        system: SystemArgs,
+        /// Repetitions of each loop.
+        #[arg(long, default_value_t = 21)]
+        repeats: usize,
+    },
     /// Build the FMU crates in release and pack the .fmu files.
     Pack {
         /// Output directory (default: target/fmu).
@@ -170,6 +179,30 @@ fn simulate(args: &SystemArgs, out: &Path) -> Result<bool> {
     Ok(run.complete)
 }
 
+fn bench(args: &SystemArgs, repeats: usize) -> Result<bool> {
+    let config = load_system(args)?;
+    let system = Arc::new(System::new(config)?);
+    let b = master::bench::closed_loop(system, repeats.max(1))?;
+    println!(
+        "closed loop, 4,000 steps, {} repetitions each, interleaved:",
+        b.repeats
+    );
+    println!(
+        "  through FMI (2 FMUs, rust-fmi import): median {:.3} ms",
+        b.fmi_median * 1e3
+    );
+    println!(
+        "  direct library calls:                  median {:.3} ms",
+        b.direct_median * 1e3
+    );
+    println!("  ratio FMI / direct:                    {:.3}", b.ratio);
+    println!(
+        "  closed loops per second on one core:   {:.1}",
+        b.fmi_loops_per_second
+    );
+    Ok(true)
+}
+
 fn reference(out: &Path, step: f64, stop_time: f64) -> Result<()> {
     if !(step > 0.0 && stop_time > 0.0) {
         return Err(Error::config(
@@ -211,6 +244,7 @@ fn main() -> ExitCode {
             step,
             stop_time,
         } => reference(out, *step, *stop_time).map(|()| true),
+        Command::Bench { system, repeats } => bench(system, *repeats),
         Command::System => {
             print!("{PAPER_SYSTEM}");
             Ok(true)

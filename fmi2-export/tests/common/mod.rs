@@ -203,7 +203,8 @@ pub fn logged(log: &Log, needle: &str) -> bool {
 
 /// The last logged message.
 pub fn last(log: &Log) -> String {
-    log.entries().last()
+    log.entries()
+        .last()
         .map(|(_, _, m)| m.clone())
         .unwrap_or_default()
 }
