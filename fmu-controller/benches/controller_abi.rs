@@ -19,15 +19,27 @@ fn abi_step(c: &mut Criterion) {
         step_finished: None,
         component_environment: std::ptr::null_mut(),
     };
-    let guid = std::ffi::CString::new(fmi2_export::xml::guid::<it2flc_controller::Controller>()).unwrap();
+    let guid =
+        std::ffi::CString::new(fmi2_export::xml::guid::<it2flc_controller::Controller>()).unwrap();
     // SAFETY: valid pointers for the duration of the calls; the instance is freed at the end.
     let inst = unsafe {
-        fmi2Instantiate(c"bench".as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), &callbacks, 0, 0)
+        fmi2Instantiate(
+            c"bench".as_ptr(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            null(),
+            &callbacks,
+            0,
+            0,
+        )
     };
     assert!(!inst.is_null());
     // SAFETY: as above.
     unsafe {
-        assert_eq!(fmi2SetupExperiment(inst, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::Ok);
+        assert_eq!(
+            fmi2SetupExperiment(inst, 0, 0.0, 0.0, 0, 0.0),
+            Fmi2Status::Ok
+        );
         assert_eq!(fmi2EnterInitializationMode(inst), Fmi2Status::Ok);
         assert_eq!(fmi2ExitInitializationMode(inst), Fmi2Status::Ok);
     }
@@ -35,21 +47,37 @@ fn abi_step(c: &mut Criterion) {
     let tau_vr = [Vr::Tau1 as u32, Vr::Tau2 as u32, Vr::Tau3 as u32];
     let mut k = 0u64;
     let h = 1e-3;
-    c.bench_function("controller doStep via C ABI (set 12 + doStep + get 3)", |b| {
-        b.iter(|| {
-            let s = (k as f64 * 1e-3).sin();
-            let values = [0.3, 0.31, 0.29, 0.1, -0.1, 0.05, 0.3 + 0.01 * s, 0.3, 0.3, 0.0, 0.02 * s, 0.0];
-            let mut tau = [0.0; 3];
-            // SAFETY: arrays of the stated lengths; the instance is alive.
-            unsafe {
-                fmi2SetReal(inst, inputs_vr.as_ptr(), 12, values.as_ptr());
-                fmi2DoStep(inst, k as f64 * h, h, 1);
-                fmi2GetReal(inst, tau_vr.as_ptr(), 3, tau.as_mut_ptr());
-            }
-            k += 1;
-            black_box(tau)
-        })
-    });
+    c.bench_function(
+        "controller doStep via C ABI (set 12 + doStep + get 3)",
+        |b| {
+            b.iter(|| {
+                let s = (k as f64 * 1e-3).sin();
+                let values = [
+                    0.3,
+                    0.31,
+                    0.29,
+                    0.1,
+                    -0.1,
+                    0.05,
+                    0.3 + 0.01 * s,
+                    0.3,
+                    0.3,
+                    0.0,
+                    0.02 * s,
+                    0.0,
+                ];
+                let mut tau = [0.0; 3];
+                // SAFETY: arrays of the stated lengths; the instance is alive.
+                unsafe {
+                    fmi2SetReal(inst, inputs_vr.as_ptr(), 12, values.as_ptr());
+                    fmi2DoStep(inst, k as f64 * h, h, 1);
+                    fmi2GetReal(inst, tau_vr.as_ptr(), 3, tau.as_mut_ptr());
+                }
+                k += 1;
+                black_box(tau)
+            })
+        },
+    );
     // SAFETY: the instance is alive and not used afterwards.
     unsafe { fmi2FreeInstance(inst) };
 

@@ -47,7 +47,8 @@ impl Controller {
         let mut state: ControllerState = self.core.state().clone();
         change(&mut state.params);
         // Validation names the offending variable; nothing changes on error.
-        let core = SampledController::try_from(state).map_err(|e| ModelError::error(e.to_string()))?;
+        let core =
+            SampledController::try_from(state).map_err(|e| ModelError::error(e.to_string()))?;
         self.core = core;
         Ok(())
     }
@@ -188,7 +189,12 @@ impl Fmi2Model for Controller {
     fn check_restored(&self) -> ModelResult {
         // Deserializing the SampledController already validated its parameters.
         let finite = self.core.integral().iter().all(|x| x.is_finite())
-            && self.held.tau.iter().chain(&self.held.u).all(|x| x.is_finite());
+            && self
+                .held
+                .tau
+                .iter()
+                .chain(&self.held.u)
+                .all(|x| x.is_finite());
         if finite {
             Ok(())
         } else {

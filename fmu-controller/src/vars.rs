@@ -8,7 +8,10 @@ const OUT: Causality = Causality::Output;
 const PAR: Causality = Causality::Parameter;
 
 const fn input(name: &'static str, unit: &'static str, description: &'static str) -> VarSpec {
-    VarSpec::real(name, IN).start(0.0).unit(unit).description(description)
+    VarSpec::real(name, IN)
+        .start(0.0)
+        .unit(unit)
+        .description(description)
 }
 
 /// Outputs are held over the communication step (sampled controller): discrete, and with no
@@ -22,12 +25,29 @@ const fn output(name: &'static str, unit: &'static str, description: &'static st
         .initial_depends_on(&INPUT_NAMES)
 }
 
-const fn gain(name: &'static str, start: f64, unit: &'static str, description: &'static str) -> VarSpec {
-    VarSpec::real(name, PAR).start(start).unit(unit).tunable().description(description)
+const fn gain(
+    name: &'static str,
+    start: f64,
+    unit: &'static str,
+    description: &'static str,
+) -> VarSpec {
+    VarSpec::real(name, PAR)
+        .start(start)
+        .unit(unit)
+        .tunable()
+        .description(description)
 }
 
-const fn fixed(name: &'static str, start: f64, unit: &'static str, description: &'static str) -> VarSpec {
-    VarSpec::real(name, PAR).start(start).unit(unit).description(description)
+const fn fixed(
+    name: &'static str,
+    start: f64,
+    unit: &'static str,
+    description: &'static str,
+) -> VarSpec {
+    VarSpec::real(name, PAR)
+        .start(start)
+        .unit(unit)
+        .description(description)
 }
 
 /// The inputs, in table order.

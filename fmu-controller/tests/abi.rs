@@ -11,15 +11,29 @@ fn vrs(v: &[Vr]) -> Vec<u32> {
 }
 
 const INPUTS: [Vr; 12] = [
-    Vr::QRef1, Vr::QRef2, Vr::QRef3, Vr::QdRef1, Vr::QdRef2, Vr::QdRef3, Vr::Q1, Vr::Q2, Vr::Q3,
-    Vr::Qd1, Vr::Qd2, Vr::Qd3,
+    Vr::QRef1,
+    Vr::QRef2,
+    Vr::QRef3,
+    Vr::QdRef1,
+    Vr::QdRef2,
+    Vr::QdRef3,
+    Vr::Q1,
+    Vr::Q2,
+    Vr::Q3,
+    Vr::Qd1,
+    Vr::Qd2,
+    Vr::Qd3,
 ];
 const OUTPUTS: [Vr; 6] = [Vr::Tau1, Vr::Tau2, Vr::Tau3, Vr::U1, Vr::U2, Vr::U3];
 
 fn inputs_at(k: usize) -> ControllerInputs {
     let t = k as f64 * 1e-3;
     ControllerInputs {
-        q_ref: [0.3 + 0.1 * t.sin(), 0.32 - 0.05 * t, 0.28 + 0.02 * (3.0 * t).cos()],
+        q_ref: [
+            0.3 + 0.1 * t.sin(),
+            0.32 - 0.05 * t,
+            0.28 + 0.02 * (3.0 * t).cos(),
+        ],
         qd_ref: [0.1 * t.cos(), -0.05, -0.06 * (3.0 * t).sin()],
         q: [0.31 + 0.08 * t.sin(), 0.3, 0.29 - 0.2 * t],
         qd: [0.05, -0.1 * t, 0.2 * (5.0 * t).sin()],
@@ -27,7 +41,13 @@ fn inputs_at(k: usize) -> ControllerInputs {
 }
 
 fn flat(i: &ControllerInputs) -> Vec<f64> {
-    i.q_ref.iter().chain(&i.qd_ref).chain(&i.q).chain(&i.qd).copied().collect()
+    i.q_ref
+        .iter()
+        .chain(&i.qd_ref)
+        .chain(&i.q)
+        .chain(&i.qd)
+        .copied()
+        .collect()
 }
 
 fn run_both(params: &[(Vr, f64)], ints: &[(Vr, i32)], steps: usize) {
@@ -96,9 +116,17 @@ fn fmu_matches_the_library_with_default_parameters() {
 #[test]
 fn fmu_matches_the_library_for_each_type_reducer_and_the_pid_mode() {
     for reducer in 0..4 {
-        run_both(&[(Vr::Alpha, 0.8), (Vr::Ki, 2.0), (Vr::C2, -0.2)], &[(Vr::TypeReducer, reducer)], 500);
+        run_both(
+            &[(Vr::Alpha, 0.8), (Vr::Ki, 2.0), (Vr::C2, -0.2)],
+            &[(Vr::TypeReducer, reducer)],
+            500,
+        );
     }
-    run_both(&[(Vr::PidKi, 50.0), (Vr::TauMax, 30.0)], &[(Vr::Mode, 1)], 500);
+    run_both(
+        &[(Vr::PidKi, 50.0), (Vr::TauMax, 30.0)],
+        &[(Vr::Mode, 1)],
+        500,
+    );
 }
 
 #[test]
@@ -138,7 +166,10 @@ fn gains_are_tunable_between_steps_and_keep_the_integral() {
     assert_eq!(got, direct.sample(&i, 1e-3).unwrap().tau.to_vec());
     // Structural parameters are fixed after initialization.
     assert_eq!(fmu.set_real(&vrs(&[Vr::Alpha]), &[0.2]), Fmi2Status::Error);
-    assert!(fmu.last_message().contains("\"alpha\" (causality parameter, variability fixed) cannot be set"));
+    assert!(
+        fmu.last_message()
+            .contains("\"alpha\" (causality parameter, variability fixed) cannot be set")
+    );
 }
 
 #[test]
@@ -160,7 +191,11 @@ fn bad_parameters_and_inputs_are_refused_naming_the_variable() {
     for &(v, x, name) in cases {
         let mut fmu = InProcess::<Controller>::instantiate(true, false).unwrap();
         assert_eq!(fmu.setup_experiment(0.0), Fmi2Status::Ok);
-        assert_eq!(fmu.set_real(&[v as u32], &[x]), Fmi2Status::Error, "{name} = {x}");
+        assert_eq!(
+            fmu.set_real(&[v as u32], &[x]),
+            Fmi2Status::Error,
+            "{name} = {x}"
+        );
         let msg = fmu.last_message();
         assert!(msg.contains(&format!("\"{name}\"")), "{msg}");
     }
@@ -190,6 +225,9 @@ fn serialized_state_resumes_exactly() {
             fmu.set_real(&input_vrs, &x);
             assert_eq!(fmu.do_step(k as f64 * 1e-3, 1e-3), Fmi2Status::Ok);
         }
-        assert_eq!(a.get_real(&output_vrs).unwrap(), b.get_real(&output_vrs).unwrap());
+        assert_eq!(
+            a.get_real(&output_vrs).unwrap(),
+            b.get_real(&output_vrs).unwrap()
+        );
     }
 }

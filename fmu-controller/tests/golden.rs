@@ -23,9 +23,17 @@ pub fn reference_params() -> ControllerParams {
 fn inputs_at(k: usize) -> ControllerInputs {
     let t = k as f64 * 1e-3;
     ControllerInputs {
-        q_ref: [0.3 + 0.1 * (2.0 * t).sin(), 0.32 - 0.05 * t, 0.28 + 0.02 * (3.0 * t).cos()],
+        q_ref: [
+            0.3 + 0.1 * (2.0 * t).sin(),
+            0.32 - 0.05 * t,
+            0.28 + 0.02 * (3.0 * t).cos(),
+        ],
         qd_ref: [0.2 * (2.0 * t).cos(), -0.05, -0.06 * (3.0 * t).sin()],
-        q: [0.31 + 0.08 * (2.1 * t).sin(), 0.3 + 0.03 * (7.0 * t).sin(), 0.29 - 0.02 * t],
+        q: [
+            0.31 + 0.08 * (2.1 * t).sin(),
+            0.3 + 0.03 * (7.0 * t).sin(),
+            0.29 - 0.02 * t,
+        ],
         qd: [0.05 * t, -0.1 * t, 0.2 * (5.0 * t).sin()],
     }
 }
@@ -40,7 +48,15 @@ fn render() -> String {
         let i = inputs_at(k);
         let o = c.sample(&i, h).unwrap();
         let _ = write!(out, "{:?}", k as f64 * h);
-        for x in i.q_ref.iter().chain(&i.qd_ref).chain(&i.q).chain(&i.qd).chain(&o.tau).chain(&o.u) {
+        for x in i
+            .q_ref
+            .iter()
+            .chain(&i.qd_ref)
+            .chain(&i.q)
+            .chain(&i.qd)
+            .chain(&o.tau)
+            .chain(&o.u)
+        {
             let _ = write!(out, ",{x:?}");
         }
         out.push('\n');
@@ -56,8 +72,16 @@ fn committed_reference_response_is_the_library_output() {
         std::fs::write(&path, &text).unwrap();
     }
     let committed = std::fs::read_to_string(&path).unwrap();
-    assert!(committed == text, "{} is stale: run with UPDATE_GOLDEN=1", path.display());
+    assert!(
+        committed == text,
+        "{} is stale: run with UPDATE_GOLDEN=1",
+        path.display()
+    );
     // The run exercises both the clamp and the integrator.
     let p = reference_params();
-    assert!(text.lines().skip(1).any(|l| l.split(',').nth(14) == Some(&format!("{:?}", p.tau_max))));
+    assert!(
+        text.lines()
+            .skip(1)
+            .any(|l| l.split(',').nth(14) == Some(&format!("{:?}", p.tau_max)))
+    );
 }

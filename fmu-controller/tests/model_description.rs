@@ -7,7 +7,8 @@ use it2flc_controller::Controller;
 
 #[test]
 fn committed_model_description_matches_the_variable_table() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/it2flc_controller.xml");
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/it2flc_controller.xml");
     fmi2_export::testing::check_model_description::<Controller>(&path).unwrap();
 }
 
