@@ -6,9 +6,15 @@ use std::sync::Arc;
 
 use clap::{Args, Parser, Subcommand};
 use master::cosim::{Runner, StepControl, System};
+use master::experiments::Common;
+use master::experiments::Evaluator;
+use master::experiments::baseline::{PidConfig, PidResult};
+use master::experiments::sweep::{SweepConfig, SweepResult};
+use master::experiments::tune::{TuneConfig, TuneResult};
 use master::objectives::{self, ObjectiveColumns};
 use master::system::{Algorithm, Override, PAPER_SYSTEM, SystemConfig};
 use master::{Error, Result, output};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// FMI 2.0 co-simulation master for the PID-type IT2 fuzzy controller and the Delta robot
 /// (Lu & Liu 2016). Without --system it runs the paper's closed loop: the controller FMU
@@ -41,8 +47,99 @@ struct SystemArgs {
     verbose: bool,
 }
 
+#[derive(Args, Clone)]
+struct RunArgs {
+    #[command(flatten)]
+    system: SystemArgs,
+    /// Output folder for CSV/JSON results and SVG figures.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+    /// Worker threads for parallel closed-loop evaluations (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bars.
+    #[arg(long)]
+    quiet: bool,
+}
+
+#[derive(Args, Clone)]
+struct NsgaArgs {
+    /// NSGA-II population (paper: 200).
+    #[arg(long, default_value_t = 200)]
+    pop: usize,
+    /// NSGA-II generations (paper: 200).
+    #[arg(long = "gen", default_value_t = 200)]
+    generations: usize,
+    /// Random seed (NSGA-II and PSO).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Simulate every candidate to the end instead of stopping once its running ITAE passes 10
+    /// (the paper's f1 <= 10 "to improve the computational efficiency").
+    #[arg(long)]
+    no_early_stop: bool,
+}
+
 #[derive(Subcommand)]
 enum Command {
+    /// Step 1 of the paper: blurring degree alpha from 0 to 1, the best Ku for each by a bounded
+    /// 1-D search on the summed RMSE (Ki = 0, Ka = Kp = Kd = 1); control surfaces at 0, 0.5, 1.
+    Sweep {
+        #[command(flatten)]
+        run: RunArgs,
+        /// Step of alpha.
+        #[arg(long, default_value_t = 0.05)]
+        alpha_step: f64,
+    },
+    /// Step 2: NSGA-II over [Kp, Kd, Ki, Ka] (bounds 10..70, 0..5) with f1 <= 10, f2 <= 20;
+    /// writes the Pareto set, min f1, min f2, a compromise and their responses. Resumable.
+    Tune {
+        #[command(flatten)]
+        run: RunArgs,
+        #[command(flatten)]
+        nsga: NsgaArgs,
+        /// Blurring degree (default: the sweep's best in --out, else the paper's 0.5).
+        #[arg(long)]
+        alpha: Option<f64>,
+        /// Output scaling factor (default: the sweep's Ku for alpha, else the paper's 44).
+        #[arg(long)]
+        ku: Option<f64>,
+        /// Continue an interrupted run from its checkpoint in --out (same settings).
+        #[arg(long)]
+        resume: bool,
+    },
+    /// Baselines: the PSO-tuned PID on f1 and the type-1 FLC (alpha = 0) tuned by NSGA-II.
+    Baseline {
+        #[command(flatten)]
+        run: RunArgs,
+        #[command(flatten)]
+        nsga: NsgaArgs,
+        /// PSO swarm size.
+        #[arg(long, default_value_t = 40)]
+        pid_swarm: usize,
+        /// PSO iterations.
+        #[arg(long, default_value_t = 100)]
+        pid_iterations: usize,
+        /// Ku of the type-1 FLC (default: the sweep's Ku at alpha = 0 in --out, else a 1-D search).
+        #[arg(long)]
+        ku_type1: Option<f64>,
+    },
+    /// The whole paper with its settings: sweep, tune, baselines, and report.md with the
+    /// paper's tables and figures beside ours.
+    Paper {
+        #[command(flatten)]
+        run: RunArgs,
+        #[command(flatten)]
+        nsga: NsgaArgs,
+        /// Step of alpha in the sweep.
+        #[arg(long, default_value_t = 0.05)]
+        alpha_step: f64,
+        /// PSO swarm size.
+        #[arg(long, default_value_t = 40)]
+        pid_swarm: usize,
+        /// PSO iterations.
+        #[arg(long, default_value_t = 100)]
+        pid_iterations: usize,
+    },
     /// Run one closed loop, write its CSV (time, q, qd, tau, U, x, y, z, q_ref) and print f1, f2.
     Simulate {
         #[command(flatten)]
@@ -179,6 +276,228 @@ fn simulate(args: &SystemArgs, out: &Path) -> Result<bool> {
     Ok(run.complete)
 }
 
+/// The evaluators of an experiment: without (0) and with (1) the f1 early stop.
+struct Evaluators(Evaluator, Evaluator);
+
+fn with_pool(
+    run: &RunArgs,
+    f: impl FnOnce(&Evaluators, &Common) -> Result<bool> + Send,
+) -> Result<bool> {
+    master::logcapture::install();
+    master::logcapture::set_echo(run.system.verbose);
+    let config = load_system(&run.system)?;
+    let system = Arc::new(System::new(config)?);
+    let evaluators = Evaluators(
+        Evaluator::new(Arc::clone(&system), None)?,
+        Evaluator::new(system, Some(master::experiments::tune::LIMITS[0]))?,
+    );
+    let cancel = Arc::new(AtomicBool::new(false));
+    let flag = Arc::clone(&cancel);
+    let _ = ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!("\nmaster: stopping after this generation (Ctrl-C again to quit at once)");
+    });
+    let common = Common {
+        out_dir: run.out.clone(),
+        progress: !run.quiet,
+        cancel,
+    };
+    std::fs::create_dir_all(&common.out_dir).map_err(|e| Error::io(&common.out_dir, e))?;
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = run.threads {
+        builder = builder.num_threads(n.max(1));
+    }
+    let pool = builder
+        .build()
+        .map_err(|e| Error::config("--threads", e.to_string()))?;
+    pool.install(|| f(&evaluators, &common))
+}
+
+fn sweep(e: &Evaluator, alpha_step: f64, common: &Common) -> Result<SweepResult> {
+    let cfg = SweepConfig {
+        alpha_step,
+        ..Default::default()
+    };
+    let r = master::experiments::sweep::run(e, &cfg, common)?;
+    println!(
+        "step 1: best alpha = {:.2}, Ku = {:.4}, summed RMSE = {:.6} rad (paper: alpha 0.5, Ku 44){}",
+        r.best_alpha,
+        r.best_ku,
+        r.best_rmse_sum,
+        if r.best_alpha_on_bound {
+            "; alpha on a bound of [0, 1]"
+        } else {
+            ""
+        }
+    );
+    for p in r.points.iter().filter(|p| p.ku_on_bound.is_some()) {
+        println!(
+            "  note: at alpha {:.2} the best Ku sits on the {} bound",
+            p.alpha,
+            p.ku_on_bound.as_deref().unwrap_or("?")
+        );
+    }
+    println!("  wrote {}", common.path("sweep.csv").display());
+    Ok(r)
+}
+
+fn saved_sweep(common: &Common) -> Option<SweepResult> {
+    let text = std::fs::read_to_string(common.path("sweep.json")).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+fn print_tune(t: &TuneResult, common: &Common) {
+    println!(
+        "step 2 ({}): {} Pareto points from {} closed loops ({} stopped early, {} failed)",
+        t.config.label,
+        t.pareto.len(),
+        t.evaluations,
+        t.early_stops,
+        t.failures
+    );
+    for (name, p) in [
+        ("min f1", t.min_f1),
+        ("min f2", t.min_f2),
+        ("compromise", t.compromise),
+    ] {
+        if let Some(p) = p {
+            println!(
+                "  {name:<10} Kp {:.4} Kd {:.4} Ki {:.4} Ka {:.4}: f1 {:.4}, f2 {:.4}",
+                p.kp, p.kd, p.ki, p.ka, p.f1, p.f2
+            );
+        }
+    }
+    println!(
+        "  wrote {}",
+        common
+            .path(&format!("{}_pareto.csv", t.config.label))
+            .display()
+    );
+}
+
+fn tune(
+    e: &Evaluators,
+    nsga: &NsgaArgs,
+    alpha: Option<f64>,
+    ku: Option<f64>,
+    resume: bool,
+    common: &Common,
+) -> Result<TuneResult> {
+    let saved = saved_sweep(common);
+    let alpha = alpha
+        .or(saved.as_ref().map(|s| s.best_alpha))
+        .unwrap_or(0.5);
+    let ku = ku
+        .or(saved.as_ref().and_then(|s| s.at(alpha)).map(|p| p.ku))
+        .unwrap_or(44.0);
+    let cfg = TuneConfig {
+        label: "it2".into(),
+        alpha,
+        ku,
+        pop: nsga.pop,
+        generations: nsga.generations,
+        seed: nsga.seed,
+        resume,
+    };
+    let evaluator = if nsga.no_early_stop { &e.0 } else { &e.1 };
+    let t = master::experiments::tune::run(evaluator, &cfg, common)?;
+    print_tune(&t, common);
+    Ok(t)
+}
+
+fn baseline(
+    e: &Evaluators,
+    nsga: &NsgaArgs,
+    pid_swarm: usize,
+    pid_iterations: usize,
+    ku_type1: Option<f64>,
+    common: &Common,
+) -> Result<(PidResult, TuneResult)> {
+    let cfg = PidConfig {
+        swarm: pid_swarm,
+        iterations: pid_iterations,
+        seed: nsga.seed,
+        ..Default::default()
+    };
+    let pid = master::experiments::baseline::pid(&e.0, &cfg, common)?;
+    println!(
+        "baseline PID (PSO on f1): Kp {:.3} Ki {:.3} Kd {:.4}: f1 {:.4}, f2 {:.4}{}",
+        pid.gains[0],
+        pid.gains[1],
+        pid.gains[2],
+        pid.f1,
+        pid.f2,
+        if pid.on_bound.is_empty() {
+            String::new()
+        } else {
+            format!(" (on a bound: {})", pid.on_bound.join(", "))
+        }
+    );
+    let ku = match ku_type1.or(saved_sweep(common).and_then(|s| s.at(0.0).map(|p| p.ku))) {
+        Some(k) => k,
+        None => {
+            let cfg = SweepConfig {
+                alpha_step: 1.0,
+                ..Default::default()
+            };
+            let scratch = Common {
+                out_dir: common.path("type1_step1"),
+                ..common.clone()
+            };
+            master::experiments::sweep::run(&e.0, &cfg, &scratch)?
+                .at(0.0)
+                .map(|p| p.ku)
+                .unwrap_or(44.0)
+        }
+    };
+    let cfg = TuneConfig {
+        label: "type1".into(),
+        alpha: 0.0,
+        ku,
+        pop: nsga.pop,
+        generations: nsga.generations,
+        seed: nsga.seed,
+        resume: false,
+    };
+    let evaluator = if nsga.no_early_stop { &e.0 } else { &e.1 };
+    let t = master::experiments::tune::run(evaluator, &cfg, common)?;
+    print_tune(&t, common);
+    Ok((pid, t))
+}
+
+fn paper(
+    e: &Evaluators,
+    nsga: &NsgaArgs,
+    alpha_step: f64,
+    pid_swarm: usize,
+    pid_iterations: usize,
+    common: &Common,
+) -> Result<bool> {
+    let start = std::time::Instant::now();
+    let s = sweep(&e.0, alpha_step, common)?;
+    let t = tune(e, nsga, Some(s.best_alpha), Some(s.best_ku), false, common)?;
+    if t.cancelled {
+        return Ok(false);
+    }
+    let (pid, type1) = baseline(
+        e,
+        nsga,
+        pid_swarm,
+        pid_iterations,
+        s.at(0.0).map(|p| p.ku),
+        common,
+    )?;
+    let wall = start.elapsed().as_secs_f64();
+    master::experiments::report::write(common, Some(&s), Some(&t), Some(&type1), Some(&pid), wall)?;
+    println!(
+        "paper: done in {wall:.1} s; see {}",
+        common.path("report.md").display()
+    );
+    Ok(true)
+}
+
 fn bench(args: &SystemArgs, repeats: usize) -> Result<bool> {
     let config = load_system(args)?;
     let system = Arc::new(System::new(config)?);
@@ -245,6 +564,36 @@ fn main() -> ExitCode {
             stop_time,
         } => reference(out, *step, *stop_time).map(|()| true),
         Command::Bench { system, repeats } => bench(system, *repeats),
+        Command::Sweep { run, alpha_step } => {
+            with_pool(run, |e, c| sweep(&e.0, *alpha_step, c).map(|_| true))
+        }
+        Command::Tune {
+            run,
+            nsga,
+            alpha,
+            ku,
+            resume,
+        } => with_pool(run, |e, c| {
+            tune(e, nsga, *alpha, *ku, *resume, c).map(|t| !t.cancelled)
+        }),
+        Command::Baseline {
+            run,
+            nsga,
+            pid_swarm,
+            pid_iterations,
+            ku_type1,
+        } => with_pool(run, |e, c| {
+            baseline(e, nsga, *pid_swarm, *pid_iterations, *ku_type1, c).map(|_| true)
+        }),
+        Command::Paper {
+            run,
+            nsga,
+            alpha_step,
+            pid_swarm,
+            pid_iterations,
+        } => with_pool(run, |e, c| {
+            paper(e, nsga, *alpha_step, *pid_swarm, *pid_iterations, c)
+        }),
         Command::System => {
             print!("{PAPER_SYSTEM}");
             Ok(true)

@@ -1,0 +1,152 @@
+//! The paper's method (SPEC 3), each step a subcommand of `master` writing CSV/JSON and SVG
+//! figures into an output folder:
+//! - [`sweep`]: step 1, the blurring degree alpha from 0 to 1, Ku for each by a bounded 1-D
+//!   search (log scale) on the summed RMSE; control surfaces;
+//! - [`tune`]: step 2, NSGA-II over [Kp, Kd, Ki, Ka] with f1 <= 10, f2 <= 20;
+//! - [`baseline`]: the PSO-tuned PID on f1, and the type-1 FLC (alpha = 0) tuned by NSGA-II;
+//! - [`report`]: the paper's tables and figures beside ours.
+
+pub mod baseline;
+pub mod evaluator;
+pub mod report;
+pub mod sweep;
+pub mod tune;
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use crate::cosim::{ParamHandle, ParamValue};
+use crate::error::Result;
+use crate::output;
+
+pub use evaluator::{Evaluator, Outcome};
+
+/// Settings shared by the experiments.
+#[derive(Clone, Debug)]
+pub struct Common {
+    /// Output folder.
+    pub out_dir: PathBuf,
+    /// Show progress bars.
+    pub progress: bool,
+    /// Set by Ctrl-C: long runs stop at the next checkpoint.
+    pub cancel: Arc<AtomicBool>,
+}
+
+impl Common {
+    /// A path in the output folder.
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.out_dir.join(name)
+    }
+
+    /// A progress bar of `len` steps (hidden when `progress` is off or stderr is no terminal).
+    pub fn bar(&self, len: u64, message: &str) -> indicatif::ProgressBar {
+        if !self.progress {
+            return indicatif::ProgressBar::hidden();
+        }
+        let bar = indicatif::ProgressBar::new(len);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{msg:<28} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        bar.set_message(message.to_string());
+        bar
+    }
+}
+
+/// The controller's parameters by their FMU names, resolved once.
+#[derive(Clone, Copy, Debug)]
+pub struct ControllerHandles {
+    /// mode
+    pub mode: ParamHandle,
+    /// alpha
+    pub alpha: ParamHandle,
+    /// Ku
+    pub ku: ParamHandle,
+    /// Kp
+    pub kp: ParamHandle,
+    /// Kd
+    pub kd: ParamHandle,
+    /// Ki
+    pub ki: ParamHandle,
+    /// Ka
+    pub ka: ParamHandle,
+    /// pid_Kp
+    pub pid_kp: ParamHandle,
+    /// pid_Ki
+    pub pid_ki: ParamHandle,
+    /// pid_Kd
+    pub pid_kd: ParamHandle,
+}
+
+impl ControllerHandles {
+    /// Resolves the handles in the evaluator's system (FMU `controller`).
+    pub fn new(e: &Evaluator) -> Result<Self> {
+        let p = |n: &str| e.parameter(&format!("controller.{n}"));
+        Ok(ControllerHandles {
+            mode: p("mode")?,
+            alpha: p("alpha")?,
+            ku: p("Ku")?,
+            kp: p("Kp")?,
+            kd: p("Kd")?,
+            ki: p("Ki")?,
+            ka: p("Ka")?,
+            pid_kp: p("pid_Kp")?,
+            pid_ki: p("pid_Ki")?,
+            pid_kd: p("pid_Kd")?,
+        })
+    }
+
+    /// The fuzzy PID-type settings `alpha, Ku, [Kp, Kd, Ki, Ka]`.
+    pub fn fuzzy(&self, alpha: f64, ku: f64, x: [f64; 4]) -> Vec<(ParamHandle, ParamValue)> {
+        vec![
+            (self.mode, ParamValue::Integer(0)),
+            (self.alpha, ParamValue::Real(alpha)),
+            (self.ku, ParamValue::Real(ku)),
+            (self.kp, ParamValue::Real(x[0])),
+            (self.kd, ParamValue::Real(x[1])),
+            (self.ki, ParamValue::Real(x[2])),
+            (self.ka, ParamValue::Real(x[3])),
+        ]
+    }
+
+    /// The plain PID settings `[Kp, Ki, Kd]`.
+    pub fn pid(&self, x: [f64; 3]) -> Vec<(ParamHandle, ParamValue)> {
+        vec![
+            (self.mode, ParamValue::Integer(1)),
+            (self.pid_kp, ParamValue::Real(x[0])),
+            (self.pid_ki, ParamValue::Real(x[1])),
+            (self.pid_kd, ParamValue::Real(x[2])),
+        ]
+    }
+}
+
+/// Writes a response CSV (time, e_1..3, tau_1..3, q_1..3, q_ref_1..3) of a full run.
+pub fn write_response(path: &Path, run: &crate::cosim::RunResult) -> Result<()> {
+    let col = |n: &str| run.column(n).unwrap_or_default();
+    let t = col("time");
+    let mut columns = vec!["time".to_string()];
+    let mut series: Vec<Vec<f64>> = vec![t.clone()];
+    for i in 1..=3 {
+        let q = col(&format!("q_{i}"));
+        let r = col(&format!("q_ref_{i}"));
+        columns.push(format!("e_{i}"));
+        series.push(r.iter().zip(&q).map(|(a, b)| a - b).collect());
+    }
+    for name in ["tau", "q", "q_ref"] {
+        for i in 1..=3 {
+            columns.push(format!("{name}_{i}"));
+            series.push(col(&format!("{name}_{i}")));
+        }
+    }
+    let mut data = Vec::with_capacity(t.len() * columns.len());
+    for k in 0..t.len() {
+        for s in &series {
+            data.push(s.get(k).copied().unwrap_or(f64::NAN));
+        }
+    }
+    output::write_csv(path, &columns, &data)
+}

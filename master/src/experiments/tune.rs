@@ -1,0 +1,327 @@
+//! Step 2 of the paper (Sec. 4-5, Eq. 18-20, Tables 1-2, Fig. 13-15, 17): NSGA-II over the
+//! scaling factors x = [Kp, Kd, Ki, Ka] of the PID-type IT2 FLC at a fixed blurring degree and
+//! Ku, minimising f1 (ITAE) and f2 (mean |tau|) subject to f1 <= 10 and f2 <= 20.
+//!
+//! A candidate whose simulation fails (the robot leaves its workspace, a singularity) is
+//! infeasible with a violation of 1000 (1 + the share of the run not simulated), so longer
+//! failing runs rank better. With early stopping (default, as the paper imposes f1 <= 10 "to
+//! improve the computational efficiency") a run stops once its running ITAE passes 10; it is
+//! infeasible with the violation of its partial f1.
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use super::{Common, ControllerHandles, Evaluator, write_response};
+use crate::error::{Error, Result};
+use crate::output;
+use crate::report::plot::{Plot, Series};
+
+/// The SPEC 3 bounds of x = [Kp, Kd, Ki, Ka].
+pub const BOUNDS: ([f64; 4], [f64; 4]) = ([10.0, 0.0, 0.0, 0.0], [70.0, 5.0, 5.0, 5.0]);
+/// Constraint limits f1 <= 10, f2 <= 20.
+pub const LIMITS: [f64; 2] = [10.0, 20.0];
+
+/// Tuning settings.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct TuneConfig {
+    /// File-name prefix ("it2", "type1").
+    pub label: String,
+    /// Blurring degree.
+    pub alpha: f64,
+    /// Output scaling factor.
+    pub ku: f64,
+    /// Population (paper: 200).
+    pub pop: usize,
+    /// Generations (paper: 200).
+    pub generations: usize,
+    /// Seed.
+    pub seed: u64,
+    /// Resume from the checkpoint in the output folder.
+    pub resume: bool,
+}
+
+/// A Pareto point.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ParetoPoint {
+    /// Kp
+    pub kp: f64,
+    /// Kd
+    pub kd: f64,
+    /// Ki
+    pub ki: f64,
+    /// Ka
+    pub ka: f64,
+    /// ITAE
+    pub f1: f64,
+    /// mean |tau| summed
+    pub f2: f64,
+}
+
+impl ParetoPoint {
+    /// x = [Kp, Kd, Ki, Ka].
+    pub fn x(&self) -> [f64; 4] {
+        [self.kp, self.kd, self.ki, self.ka]
+    }
+}
+
+/// The tuning result (written as `<label>_summary.json`).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct TuneResult {
+    /// Settings.
+    pub config: TuneConfig,
+    /// The feasible Pareto set, sorted by f1.
+    pub pareto: Vec<ParetoPoint>,
+    /// Minimum f1 point (like Table 2).
+    pub min_f1: Option<ParetoPoint>,
+    /// Minimum f2 point.
+    pub min_f2: Option<ParetoPoint>,
+    /// Compromise: the Pareto point nearest the ideal point in objectives scaled to [0, 1].
+    pub compromise: Option<ParetoPoint>,
+    /// Hypervolume of the feasible front per generation, reference point (10, 20).
+    pub hypervolume: Vec<f64>,
+    /// Closed loops simulated.
+    pub evaluations: usize,
+    /// Runs stopped early by the f1 limit.
+    pub early_stops: usize,
+    /// Runs that failed (left the workspace, ...).
+    pub failures: usize,
+    /// Communication steps simulated in all.
+    pub steps: usize,
+    /// Whether the run was cancelled (Ctrl-C) before the last generation.
+    pub cancelled: bool,
+}
+
+struct TuneProblem<'a> {
+    e: &'a Evaluator,
+    h: ControllerHandles,
+    alpha: f64,
+    ku: f64,
+    bar: &'a indicatif::ProgressBar,
+}
+
+impl optim::problem::Problem for TuneProblem<'_> {
+    fn n_var(&self) -> usize {
+        4
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (BOUNDS.0.to_vec(), BOUNDS.1.to_vec())
+    }
+    fn n_obj(&self) -> usize {
+        2
+    }
+    fn n_constr(&self) -> usize {
+        2
+    }
+    fn evaluate(&self, x: &[f64]) -> optim::problem::Evaluation {
+        let o = self
+            .e
+            .evaluate(&self.h.fuzzy(self.alpha, self.ku, [x[0], x[1], x[2], x[3]]));
+        self.bar.inc(1);
+        let (f1, f2) = (o.objectives.f1, o.objectives.f2);
+        if o.failure.is_some() || !f1.is_finite() || !f2.is_finite() {
+            let v = 1000.0 * (2.0 - o.fraction);
+            return optim::problem::Evaluation::constrained(
+                vec![1e6 * (2.0 - o.fraction), 1e6],
+                vec![v, 0.0],
+            );
+        }
+        optim::problem::Evaluation::constrained(vec![f1, f2], vec![f1 - LIMITS[0], f2 - LIMITS[1]])
+    }
+}
+
+fn checkpoint_path(common: &Common, label: &str) -> PathBuf {
+    common.path(&format!("{label}_checkpoint.json"))
+}
+
+/// Runs NSGA-II and writes the Pareto set, the summary, the responses of min f1, min f2 and the
+/// compromise, and their figures.
+pub fn run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResult> {
+    let h = ControllerHandles::new(e)?;
+    let load = |a: &std::sync::atomic::AtomicUsize| a.load(std::sync::atomic::Ordering::Relaxed);
+    let c = &e.counters;
+    let before = (load(&c.early_stops), load(&c.failures), load(&c.steps));
+    let bar = common.bar(
+        (cfg.pop * cfg.generations) as u64,
+        &format!("step 2: NSGA-II ({})", cfg.label),
+    );
+    let problem = TuneProblem {
+        e,
+        h,
+        alpha: cfg.alpha,
+        ku: cfg.ku,
+        bar: &bar,
+    };
+    let config = optim::nsga2::Nsga2Config {
+        pop_size: cfg.pop,
+        n_gen: cfg.generations,
+        seed: cfg.seed,
+        hv_reference: Some(LIMITS.to_vec()),
+        ..Default::default()
+    };
+    let checkpoint = checkpoint_path(common, &cfg.label);
+    std::fs::create_dir_all(&common.out_dir).map_err(|err| Error::io(&common.out_dir, err))?;
+    let mut nsga = optim::nsga2::Nsga2::new(&problem, config)
+        .map_err(|err| Error::config("tune", err.to_string()))?
+        .with_checkpoint(&checkpoint)
+        .with_cancel_flag(common.cancel.clone());
+    let result = if cfg.resume {
+        if !checkpoint.is_file() {
+            return Err(Error::config(
+                "tune --resume",
+                format!("no checkpoint at {}", checkpoint.display()),
+            ));
+        }
+        nsga.resume(&checkpoint)
+    } else {
+        nsga.run()
+    }
+    .map_err(|err| Error::config("tune", err.to_string()))?;
+    bar.finish_and_clear();
+    let cancelled = result.termination == optim::nsga2::Termination::Cancelled;
+    let mut pareto: Vec<ParetoPoint> = result
+        .front
+        .iter()
+        .filter(|i| i.is_feasible())
+        .map(|i| ParetoPoint {
+            kp: i.x[0],
+            kd: i.x[1],
+            ki: i.x[2],
+            ka: i.x[3],
+            f1: i.f[0],
+            f2: i.f[1],
+        })
+        .collect();
+    pareto.sort_by(|a, b| a.f1.total_cmp(&b.f1).then(a.f2.total_cmp(&b.f2)));
+    let min_f1 = pareto.first().copied();
+    let min_f2 = pareto.iter().copied().min_by(|a, b| a.f2.total_cmp(&b.f2));
+    let compromise = compromise_of(&pareto);
+    let out = TuneResult {
+        config: cfg.clone(),
+        min_f1,
+        min_f2,
+        compromise,
+        hypervolume: result.state.hv_history.clone(),
+        evaluations: result.state.evaluations,
+        early_stops: load(&c.early_stops) - before.0,
+        failures: load(&c.failures) - before.1,
+        steps: load(&c.steps) - before.2,
+        cancelled,
+        pareto,
+    };
+    write_files(e, &h, &out, common)?;
+    if cancelled {
+        eprintln!(
+            "master: tuning interrupted after generation {}; continue it with --resume (checkpoint {})",
+            result.state.generation,
+            checkpoint.display()
+        );
+    }
+    Ok(out)
+}
+
+/// The Pareto point nearest the ideal point with both objectives scaled to [0, 1].
+pub fn compromise_of(pareto: &[ParetoPoint]) -> Option<ParetoPoint> {
+    let (lo1, hi1) = pareto
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.f1), b.max(p.f1))
+        });
+    let (lo2, hi2) = pareto
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.f2), b.max(p.f2))
+        });
+    let s = |v: f64, lo: f64, hi: f64| if hi > lo { (v - lo) / (hi - lo) } else { 0.0 };
+    pareto.iter().copied().min_by(|a, b| {
+        let da = s(a.f1, lo1, hi1).hypot(s(a.f2, lo2, hi2));
+        let db = s(b.f1, lo1, hi1).hypot(s(b.f2, lo2, hi2));
+        da.total_cmp(&db)
+    })
+}
+
+fn write_files(
+    e: &Evaluator,
+    h: &ControllerHandles,
+    r: &TuneResult,
+    common: &Common,
+) -> Result<()> {
+    let label = &r.config.label;
+    let cols: Vec<String> = ["Kp", "Kd", "Ki", "Ka", "f1", "f2"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let data: Vec<f64> = r
+        .pareto
+        .iter()
+        .flat_map(|p| [p.kp, p.kd, p.ki, p.ka, p.f1, p.f2])
+        .collect();
+    output::write_csv(&common.path(&format!("{label}_pareto.csv")), &cols, &data)?;
+    output::write_json(&common.path(&format!("{label}_summary.json")), r)?;
+    let gens: Vec<f64> = (1..=r.hypervolume.len()).map(|g| g as f64).collect();
+    let hv_cols = vec!["generation".to_string(), "hypervolume".to_string()];
+    let hv: Vec<f64> = gens
+        .iter()
+        .zip(&r.hypervolume)
+        .flat_map(|(g, v)| [*g, *v])
+        .collect();
+    output::write_csv(
+        &common.path(&format!("{label}_hypervolume.csv")),
+        &hv_cols,
+        &hv,
+    )?;
+    let hv_plot = Plot {
+        title: format!(
+            "Hypervolume of the feasible front per generation ({label}), reference (10, 20)"
+        ),
+        x_label: "generation".into(),
+        y_label: "hypervolume".into(),
+        series: vec![Series::line("ours", gens, r.hypervolume.clone())],
+        log_y: false,
+    };
+    output::write_atomic(
+        &common.path(&format!("{label}_hypervolume.svg")),
+        hv_plot.to_svg().as_bytes(),
+    )?;
+    let mut front = Plot {
+        title: format!(
+            "Fig. 13: Pareto front ({label}, alpha = {}, Ku = {:.4})",
+            r.config.alpha, r.config.ku
+        ),
+        x_label: "f1 = ITAE (rad s^2)".into(),
+        y_label: "f2 = mean |tau| (N m)".into(),
+        ..Default::default()
+    };
+    front.series.push(Series::points(
+        "ours",
+        r.pareto.iter().map(|p| p.f1).collect(),
+        r.pareto.iter().map(|p| p.f2).collect(),
+    ));
+    let paper = super::report::PAPER_TABLE1;
+    front.series.push(Series::points(
+        "paper, Table 1 (its plant)",
+        paper.iter().map(|p| p[4]).collect(),
+        paper.iter().map(|p| p[5]).collect(),
+    ));
+    output::write_atomic(
+        &common.path(&format!("{label}_fig13_pareto.svg")),
+        front.to_svg().as_bytes(),
+    )?;
+    for (name, point) in [
+        ("min_f1", r.min_f1),
+        ("min_f2", r.min_f2),
+        ("compromise", r.compromise),
+    ] {
+        let Some(p) = point else { continue };
+        let run = e.simulate(&h.fuzzy(r.config.alpha, r.config.ku, p.x()))?;
+        let csv = common.path(&format!("{label}_response_{name}.csv"));
+        write_response(&csv, &run)?;
+        super::report::response_figures(
+            common,
+            &format!("{label}_{name}"),
+            &format!("{label}, {name}"),
+            &run,
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,2 @@
+//! Figures: minimal SVG plots (no plotting dependency).
+pub mod plot;
