@@ -17,17 +17,27 @@ fn master(args: &[&str], out: &Path) -> String {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
-    assert!(output.status.success(), "master {args:?} failed:\n{stdout}\n{}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        output.status.success(),
+        "master {args:?} failed:\n{stdout}\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     stdout
 }
 
 fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
+    serde_json::from_str(
+        &std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())),
+    )
+    .unwrap()
 }
 
 fn csv_rows(path: &Path) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    text.lines().skip(1).map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect()
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect()
 }
 
 #[test]
@@ -45,8 +55,18 @@ fn sweep_writes_rmse_per_alpha_and_surfaces() {
     }
     let s = json(&out.join("sweep.json"));
     assert!(s["best_ku"].as_f64().unwrap() >= 1.0);
-    for f in ["fig9_rmse_vs_alpha.svg", "fig11_surface_alpha_0_0.svg", "fig11_surface_alpha_0_5.svg", "fig11_surface_alpha_1_0.svg"] {
-        assert!(std::fs::read_to_string(out.join(f)).unwrap().starts_with("<svg"), "{f}");
+    for f in [
+        "fig9_rmse_vs_alpha.svg",
+        "fig11_surface_alpha_0_0.svg",
+        "fig11_surface_alpha_0_5.svg",
+        "fig11_surface_alpha_1_0.svg",
+    ] {
+        assert!(
+            std::fs::read_to_string(out.join(f))
+                .unwrap()
+                .starts_with("<svg"),
+            "{f}"
+        );
     }
     // The surface is odd-symmetric: U(-E, -Ed) = -U(E, Ed).
     let surface = csv_rows(&out.join("surface_alpha_0_5.csv"));
@@ -59,13 +79,24 @@ fn sweep_writes_rmse_per_alpha_and_surfaces() {
 #[test]
 fn tune_writes_a_feasible_pareto_set_and_resume_equals_an_uninterrupted_run() {
     let full = common::scratch("exp-tune-full");
-    master(&["tune", "--pop", "20", "--gen", "5", "--alpha", "0.5", "--ku", "44"], &full);
+    master(
+        &[
+            "tune", "--pop", "20", "--gen", "5", "--alpha", "0.5", "--ku", "44",
+        ],
+        &full,
+    );
     let pareto = csv_rows(&full.join("it2_pareto.csv"));
     assert!(!pareto.is_empty());
     for p in &pareto {
         let (x, f1, f2) = (&p[..4], p[4], p[5]);
-        assert!((10.0..=70.0).contains(&x[0]) && x[1..].iter().all(|v| (0.0..=5.0).contains(v)), "{x:?}");
-        assert!(f1 > 0.0 && f1 <= 10.0 && f2 > 0.0 && f2 <= 20.0, "{f1} {f2}");
+        assert!(
+            (10.0..=70.0).contains(&x[0]) && x[1..].iter().all(|v| (0.0..=5.0).contains(v)),
+            "{x:?}"
+        );
+        assert!(
+            f1 > 0.0 && f1 <= 10.0 && f2 > 0.0 && f2 <= 20.0,
+            "{f1} {f2}"
+        );
     }
     let summary = json(&full.join("it2_summary.json"));
     assert_eq!(summary["evaluations"], 100);
@@ -76,27 +107,85 @@ fn tune_writes_a_feasible_pareto_set_and_resume_equals_an_uninterrupted_run() {
     }
     // Interrupted after 3 generations, then resumed to 5.
     let part = common::scratch("exp-tune-resume");
-    master(&["tune", "--pop", "20", "--gen", "3", "--alpha", "0.5", "--ku", "44"], &part);
-    master(&["tune", "--pop", "20", "--gen", "5", "--alpha", "0.5", "--ku", "44", "--resume"], &part);
+    master(
+        &[
+            "tune", "--pop", "20", "--gen", "3", "--alpha", "0.5", "--ku", "44",
+        ],
+        &part,
+    );
+    master(
+        &[
+            "tune", "--pop", "20", "--gen", "5", "--alpha", "0.5", "--ku", "44", "--resume",
+        ],
+        &part,
+    );
     assert_eq!(
         std::fs::read_to_string(full.join("it2_pareto.csv")).unwrap(),
         std::fs::read_to_string(part.join("it2_pareto.csv")).unwrap()
     );
     // One thread gives the same front as two.
     let one = common::scratch("exp-tune-1thread");
-    master(&["tune", "--pop", "20", "--gen", "5", "--alpha", "0.5", "--ku", "44", "--threads", "1"], &one);
+    master(
+        &[
+            "tune",
+            "--pop",
+            "20",
+            "--gen",
+            "5",
+            "--alpha",
+            "0.5",
+            "--ku",
+            "44",
+            "--threads",
+            "1",
+        ],
+        &one,
+    );
     let two = common::scratch("exp-tune-2threads");
-    master(&["tune", "--pop", "20", "--gen", "5", "--alpha", "0.5", "--ku", "44", "--threads", "2"], &two);
+    master(
+        &[
+            "tune",
+            "--pop",
+            "20",
+            "--gen",
+            "5",
+            "--alpha",
+            "0.5",
+            "--ku",
+            "44",
+            "--threads",
+            "2",
+        ],
+        &two,
+    );
     let a = std::fs::read_to_string(one.join("it2_pareto.csv")).unwrap();
-    assert_eq!(a, std::fs::read_to_string(two.join("it2_pareto.csv")).unwrap());
-    assert_eq!(a, std::fs::read_to_string(full.join("it2_pareto.csv")).unwrap());
+    assert_eq!(
+        a,
+        std::fs::read_to_string(two.join("it2_pareto.csv")).unwrap()
+    );
+    assert_eq!(
+        a,
+        std::fs::read_to_string(full.join("it2_pareto.csv")).unwrap()
+    );
 }
 
 #[test]
 fn baseline_and_paper_produce_their_files() {
     let out = common::scratch("exp-paper");
     let stdout = master(
-        &["paper", "--pop", "20", "--gen", "5", "--alpha-step", "0.5", "--pid-swarm", "8", "--pid-iterations", "4"],
+        &[
+            "paper",
+            "--pop",
+            "20",
+            "--gen",
+            "5",
+            "--alpha-step",
+            "0.5",
+            "--pid-swarm",
+            "8",
+            "--pid-iterations",
+            "4",
+        ],
         &out,
     );
     assert!(stdout.contains("paper: done"), "{stdout}");
@@ -108,7 +197,14 @@ fn baseline_and_paper_produce_their_files() {
     assert_eq!(type1["config"]["alpha"], 0.0);
     assert!(!type1["pareto"].as_array().unwrap().is_empty());
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    for needle in ["Step 1", "Step 2", "paper min f1", "ours min f1", "PSO-tuned PID", "type-1"] {
+    for needle in [
+        "Step 1",
+        "Step 2",
+        "paper min f1",
+        "ours min f1",
+        "PSO-tuned PID",
+        "type-1",
+    ] {
         assert!(report.contains(needle), "report.md lacks {needle}");
     }
     assert_eq!(csv_rows(&out.join("pid_response.csv")).len(), 4001);
