@@ -71,3 +71,90 @@ pub fn closed_loop(system: Arc<System>, repeats: usize) -> Result<LoopBench> {
         fmi_loops_per_second: 1.0 / fmi_median,
     })
 }
+
+/// Tuning throughput: the same batch of random candidates (SPEC bounds, seeded) evaluated on
+/// 1 and 2 threads, and with and without the f1 early stop.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct TuningBench {
+    /// Candidates in the batch.
+    pub candidates: usize,
+    /// Evaluations per second on 1 thread (early stop on).
+    pub evals_per_second_1: f64,
+    /// Evaluations per second on 2 threads (early stop on).
+    pub evals_per_second_2: f64,
+    /// `evals_per_second_2 / evals_per_second_1`.
+    pub scaling: f64,
+    /// Wall time of the batch with early stopping, 2 threads (s).
+    pub with_early_stop: f64,
+    /// Wall time of the batch without early stopping, 2 threads (s).
+    pub without_early_stop: f64,
+    /// Runs stopped early in the batch.
+    pub early_stops: usize,
+    /// Communication steps simulated with / without early stop.
+    pub steps: (usize, usize),
+}
+
+/// Runs the tuning benchmark on `candidates` random points at (alpha, Ku).
+pub fn tuning(system: Arc<System>, candidates: usize, alpha: f64, ku: f64) -> Result<TuningBench> {
+    use rayon::prelude::*;
+    use std::sync::atomic::Ordering;
+
+    use crate::experiments::{ControllerHandles, Evaluator};
+
+    let with = Evaluator::new(
+        Arc::clone(&system),
+        Some(crate::experiments::tune::LIMITS[0]),
+    )?;
+    let without = Evaluator::new(system, None)?;
+    let h = ControllerHandles::new(&with)?;
+    // A seeded low-discrepancy-like spread over the SPEC box (no RNG dependency needed).
+    let (lo, hi) = crate::experiments::tune::BOUNDS;
+    let xs: Vec<[f64; 4]> = (0..candidates)
+        .map(|i| {
+            let u = |d: usize| {
+                ((i as f64 + 0.5) * [0.618_034, 0.754_878, 0.569_840, 0.438_272][d]).fract()
+            };
+            std::array::from_fn(|d| lo[d] + u(d) * (hi[d] - lo[d]))
+        })
+        .collect();
+    let batch = |e: &Evaluator, threads: usize| -> Result<f64> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|err| Error::config("bench", err.to_string()))?;
+        // Warm the per-thread runners first (instantiation is not part of the throughput).
+        pool.install(|| {
+            (0..threads * 2).into_par_iter().for_each(|_| {
+                let _ = e.evaluate(&h.fuzzy(alpha, ku, xs[0]));
+            })
+        });
+        let t = Instant::now();
+        pool.install(|| {
+            xs.par_iter().for_each(|x| {
+                let _ = e.evaluate(&h.fuzzy(alpha, ku, *x));
+            })
+        });
+        Ok(t.elapsed().as_secs_f64())
+    };
+    let t1 = batch(&with, 1)?;
+    let t2 = batch(&with, 2)?;
+    let stops0 = with.counters.early_stops.load(Ordering::Relaxed);
+    let steps0 = with.counters.steps.load(Ordering::Relaxed);
+    let t_with = batch(&with, 2)?;
+    let early_stops = with.counters.early_stops.load(Ordering::Relaxed) - stops0;
+    let steps_with = with.counters.steps.load(Ordering::Relaxed) - steps0;
+    let steps1 = without.counters.steps.load(Ordering::Relaxed);
+    let t_without = batch(&without, 2)?;
+    let steps_without = without.counters.steps.load(Ordering::Relaxed) - steps1;
+    let n = candidates as f64;
+    Ok(TuningBench {
+        candidates,
+        evals_per_second_1: n / t1,
+        evals_per_second_2: n / t2,
+        scaling: t1 / t2,
+        with_early_stop: t_with,
+        without_early_stop: t_without,
+        early_stops,
+        steps: (steps_with, steps_without),
+    })
+}

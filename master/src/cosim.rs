@@ -9,6 +9,9 @@
 //!   read its outputs. With the controller first this is the SPEC's normative order.
 //! - Jacobi: every FMU's inputs from the values at `t_k`, then every FMU steps.
 //!
+//! Initialization: all FMUs enter Initialization Mode, then two exchange passes (read all
+//! outputs, set all inputs), then all exit it.
+//!
 //! Recording: row k holds `t_k`, the reference at `t_k`, the outputs of ordinary FMUs at `t_k`
 //! (as read before their step k), and the outputs of *sampled* FMUs (zero-order hold) from
 //! their doStep(t_k, h), which hold over `[t_k, t_k + h)`. The last row (k = N) samples the
@@ -565,11 +568,16 @@ impl Runner {
             s.enter_initialization_mode()?;
         }
         self.compute_reference()?;
-        for i in 0..n_fmus {
-            self.read(&sys, i)?;
-        }
-        for i in 0..n_fmus {
-            self.set_inputs(&sys, i, 0)?;
+        // Two exchange passes in Initialization Mode (gets after sets are allowed there), so
+        // that an FMU whose initial outputs depend on its inputs (the controller) passes them
+        // on before initialization ends, whatever the order of the FMUs.
+        for _ in 0..2 {
+            for i in 0..n_fmus {
+                self.read(&sys, i)?;
+            }
+            for i in 0..n_fmus {
+                self.set_inputs(&sys, i, 0)?;
+            }
         }
         for s in &mut self.slaves {
             s.exit_initialization_mode()?;

@@ -170,6 +170,10 @@ enum Command {
         /// Repetitions of each loop.
         #[arg(long, default_value_t = 21)]
         repeats: usize,
+        /// Instead: tuning throughput, a batch of this many candidates on 1 and 2 threads, and
+        /// with and without the f1 early stop.
+        #[arg(long, value_name = "CANDIDATES")]
+        tuning: Option<usize>,
     },
     /// Build the FMU crates in release and pack the .fmu files.
     Pack {
@@ -498,6 +502,34 @@ fn paper(
     Ok(true)
 }
 
+fn bench_tuning(args: &SystemArgs, candidates: usize) -> Result<bool> {
+    master::logcapture::install();
+    let config = load_system(args)?;
+    let system = Arc::new(System::new(config)?);
+    // Step 2 of the paper at its alpha and Ku.
+    let b = master::bench::tuning(system, candidates.max(2), 0.5, 44.0)?;
+    println!(
+        "tuning evaluations (alpha 0.5, Ku 44, {} candidates over the SPEC box):",
+        b.candidates
+    );
+    println!("  1 thread:  {:.1} evaluations/s", b.evals_per_second_1);
+    println!(
+        "  2 threads: {:.1} evaluations/s (scaling {:.2})",
+        b.evals_per_second_2, b.scaling
+    );
+    println!(
+        "  early stop at running ITAE > 10: {:.3} s vs {:.3} s without ({:.1} % saved; {} of {} runs stopped; {} vs {} steps)",
+        b.with_early_stop,
+        b.without_early_stop,
+        100.0 * (1.0 - b.with_early_stop / b.without_early_stop),
+        b.early_stops,
+        b.candidates,
+        b.steps.0,
+        b.steps.1
+    );
+    Ok(true)
+}
+
 fn bench(args: &SystemArgs, repeats: usize) -> Result<bool> {
     let config = load_system(args)?;
     let system = Arc::new(System::new(config)?);
@@ -563,7 +595,16 @@ fn main() -> ExitCode {
             step,
             stop_time,
         } => reference(out, *step, *stop_time).map(|()| true),
-        Command::Bench { system, repeats } => bench(system, *repeats),
+        Command::Bench {
+            system,
+            repeats,
+            tuning: None,
+        } => bench(system, *repeats),
+        Command::Bench {
+            system,
+            tuning: Some(n),
+            ..
+        } => bench_tuning(system, *n),
         Command::Sweep { run, alpha_step } => {
             with_pool(run, |e, c| sweep(&e.0, *alpha_step, c).map(|_| true))
         }
