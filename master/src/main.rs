@@ -506,27 +506,30 @@ fn bench_tuning(args: &SystemArgs, candidates: usize) -> Result<bool> {
     master::logcapture::install();
     let config = load_system(args)?;
     let system = Arc::new(System::new(config)?);
-    // Step 2 of the paper at its alpha and Ku.
-    let b = master::bench::tuning(system, candidates.max(2), 0.5, 44.0)?;
-    println!(
-        "tuning evaluations (alpha 0.5, Ku 44, {} candidates over the SPEC box):",
-        b.candidates
-    );
-    println!("  1 thread:  {:.1} evaluations/s", b.evals_per_second_1);
-    println!(
-        "  2 threads: {:.1} evaluations/s (scaling {:.2})",
-        b.evals_per_second_2, b.scaling
-    );
-    println!(
-        "  early stop at running ITAE > 10: {:.3} s vs {:.3} s without ({:.1} % saved; {} of {} runs stopped; {} vs {} steps)",
-        b.with_early_stop,
-        b.without_early_stop,
-        100.0 * (1.0 - b.with_early_stop / b.without_early_stop),
-        b.early_stops,
-        b.candidates,
-        b.steps.0,
-        b.steps.1
-    );
+    // Throughput at the paper's step-2 setting (alpha 0.5, Ku 44), then the early stop's
+    // saving where many candidates violate f1 <= 10 (a weak Ku).
+    for ku in [44.0, 4.0] {
+        let b = master::bench::tuning(Arc::clone(&system), candidates.max(2), 0.5, ku)?;
+        println!(
+            "tuning evaluations (alpha 0.5, Ku {ku}, {} candidates over the SPEC box):",
+            b.candidates
+        );
+        println!("  1 thread:  {:.1} evaluations/s", b.evals_per_second_1);
+        println!(
+            "  2 threads: {:.1} evaluations/s (scaling {:.2})",
+            b.evals_per_second_2, b.scaling
+        );
+        println!(
+            "  early stop at running ITAE > 10: {:.3} s vs {:.3} s without ({:.1} % saved; {} of {} runs stopped; {} vs {} steps)",
+            b.with_early_stop,
+            b.without_early_stop,
+            100.0 * (1.0 - b.with_early_stop / b.without_early_stop),
+            b.early_stops,
+            b.candidates,
+            b.steps.0,
+            b.steps.1
+        );
+    }
     Ok(true)
 }
 
