@@ -20,7 +20,7 @@
 
 use std::sync::Arc;
 
-use delta::{Kinematics, PaperTrajectory, RobotParams};
+use delta::RobotParams;
 
 use crate::error::{Error, Result};
 use crate::fmu::{FmuArchive, Slave, VarInfo, VarType};
@@ -510,20 +510,8 @@ impl Runner {
         if self.reference.as_ref().is_some_and(|(g, _)| *g == geometry) {
             return Ok(());
         }
-        let kin = Kinematics::new(&p);
-        let traj = PaperTrajectory::default();
         let (t0, h, n) = (sys.config.start_time, sys.config.step, sys.config.n_steps());
-        let mut samples = Vec::with_capacity(n + 1);
-        for k in 0..=n {
-            let t = t0 + k as f64 * h;
-            let r = traj
-                .joint_reference(&kin, t)
-                .map_err(|e| Error::Reference {
-                    time: t,
-                    message: e.to_string(),
-                })?;
-            samples.push([r.q.x, r.q.y, r.q.z, r.qd.x, r.qd.y, r.qd.z]);
-        }
+        let samples = crate::reference::samples(&p, t0, h, n)?;
         self.reference = Some((geometry, samples));
         Ok(())
     }

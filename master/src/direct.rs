@@ -3,7 +3,7 @@
 //! the embedded system. It exists to check the co-simulation (both must agree to 1e-12) and to
 //! measure what FMI costs.
 
-use delta::{Kinematics, PaperTrajectory, Plant, PlantState, RobotParams};
+use delta::{Plant, PlantState, RobotParams};
 use it2_fuzzy::controller::{ControllerInputs, ControllerParams, SampledController};
 
 use crate::cosim::RunResult;
@@ -49,19 +49,7 @@ impl DirectLoop {
     /// The reference samples `[q_ref, qd_ref]` at `t_k = k h`, k = 0..N (with the loop's
     /// geometry).
     pub fn reference(&self) -> Result<Vec<[f64; 6]>> {
-        let kin = Kinematics::new(&self.robot);
-        let traj = PaperTrajectory::default();
-        (0..=self.n_steps)
-            .map(|k| {
-                let t = k as f64 * self.step;
-                traj.joint_reference(&kin, t)
-                    .map(|r| [r.q.x, r.q.y, r.q.z, r.qd.x, r.qd.y, r.qd.z])
-                    .map_err(|e| Error::Reference {
-                        time: t,
-                        message: e.to_string(),
-                    })
-            })
-            .collect()
+        crate::reference::samples(&self.robot, 0.0, self.step, self.n_steps)
     }
 
     /// Runs the loop; stops at the first error, returning the rows so far marked incomplete.

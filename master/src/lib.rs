@@ -8,6 +8,7 @@ pub mod fmu;
 pub mod logcapture;
 pub mod objectives;
 pub mod output;
+pub mod reference;
 pub mod report;
 pub mod system;
 pub use error::{Error, Result};

@@ -564,8 +564,6 @@ fn reference(out: &Path, step: f64, stop_time: f64) -> Result<()> {
             "step and stop time must be positive",
         ));
     }
-    let kin = delta::Kinematics::default();
-    let traj = delta::PaperTrajectory::default();
     let n = (stop_time / step).round() as usize;
     let columns: Vec<String> = [
         "time", "q_ref_1", "q_ref_2", "q_ref_3", "qd_ref_1", "qd_ref_2", "qd_ref_3",
@@ -573,16 +571,11 @@ fn reference(out: &Path, step: f64, stop_time: f64) -> Result<()> {
     .iter()
     .map(|s| s.to_string())
     .collect();
+    let samples = master::reference::samples(&delta::RobotParams::default(), 0.0, step, n)?;
     let mut data = Vec::with_capacity((n + 1) * 7);
-    for k in 0..=n {
-        let t = k as f64 * step;
-        let r = traj
-            .joint_reference(&kin, t)
-            .map_err(|e| Error::Reference {
-                time: t,
-                message: e.to_string(),
-            })?;
-        data.extend_from_slice(&[t, r.q.x, r.q.y, r.q.z, r.qd.x, r.qd.y, r.qd.z]);
+    for (k, r) in samples.iter().enumerate() {
+        data.push(k as f64 * step);
+        data.extend_from_slice(r);
     }
     output::write_csv(out, &columns, &data)?;
     println!("wrote {} ({} rows)", out.display(), n + 1);

@@ -209,3 +209,61 @@ fn baseline_and_paper_produce_their_files() {
     }
     assert_eq!(csv_rows(&out.join("pid_response.csv")).len(), 4001);
 }
+
+#[test]
+fn ctrl_c_leaves_a_resumable_checkpoint() {
+    let args = [
+        "tune", "--pop", "20", "--gen", "30", "--alpha", "0.5", "--ku", "44",
+    ];
+    let full = common::scratch("exp-ctrlc-full");
+    master(&args, &full);
+    let out = common::scratch("exp-ctrlc");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_master"))
+        .args(args)
+        .arg("--fmu-dir")
+        .arg(common::fmu_dir())
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let checkpoint = out.join("it2_checkpoint.json");
+    let started = std::time::Instant::now();
+    loop {
+        let generation = std::fs::read_to_string(&checkpoint)
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .and_then(|v| v["state"]["generation"].as_u64());
+        if generation.is_some_and(|g| g >= 3) {
+            break;
+        }
+        assert!(started.elapsed().as_secs() < 120, "no checkpoint appeared");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        !output.status.success(),
+        "an interrupted tune reports failure"
+    );
+    assert!(stderr.contains("--resume"), "{stderr}");
+    let generation = json(&checkpoint)["state"]["generation"].as_u64().unwrap();
+    assert!(
+        (3..30).contains(&generation),
+        "stopped at generation {generation}"
+    );
+    let mut resume: Vec<&str> = args.to_vec();
+    resume.push("--resume");
+    master(&resume, &out);
+    assert_eq!(
+        std::fs::read_to_string(full.join("it2_pareto.csv")).unwrap(),
+        std::fs::read_to_string(out.join("it2_pareto.csv")).unwrap()
+    );
+}

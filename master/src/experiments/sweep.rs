@@ -1,6 +1,7 @@
 //! Step 1 of the paper (Sec. 5, Fig. 9 and 11): for each blurring degree alpha, the output
 //! scaling factor Ku that minimises the summed RMSE of the three joints, found by a bounded
-//! 1-D search (Brent on ln Ku, Ku in [1, 1000]); Ki = 0, Ka = Kp = Kd = 1.
+//! 1-D search (a 13-point log grid, then Brent on ln Ku between the best point's neighbours,
+//! Ku in [1, 1000]); Ki = 0, Ka = Kp = Kd = 1.
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -9,6 +10,9 @@ use super::{Common, ControllerHandles, Evaluator};
 use crate::error::{Error, Result};
 use crate::output;
 use crate::report::plot::{Plot, Series, heatmap_svg};
+
+/// Points of the log-spaced Ku grid scanned before the Brent refinement (plus one).
+const GRID: usize = 12;
 
 /// Sweep settings.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -103,9 +107,28 @@ pub fn run(e: &Evaluator, cfg: &SweepConfig, common: &Common) -> Result<SweepRes
                     f64::INFINITY
                 }
             };
-            let r =
-                optim::scalar::minimize_log(objective, cfg.ku_bounds.0, cfg.ku_bounds.1, &brent)
-                    .map_err(|err| Error::config("sweep", err.to_string()))?;
+            // The summed RMSE over Ku can have several local minima: scan a log grid first,
+            // then refine with Brent between the best grid point's neighbours.
+            let (lo, hi) = cfg.ku_bounds;
+            let grid: Vec<f64> = (0..=GRID)
+                .map(|j| lo * (hi / lo).powf(j as f64 / GRID as f64))
+                .collect();
+            let values: Vec<f64> = grid.iter().map(|&k| objective(k)).collect();
+            let j = (0..values.len())
+                .min_by(|&a, &b| values[a].total_cmp(&values[b]))
+                .unwrap_or(0);
+            let (a, b) = (grid[j.saturating_sub(1)], grid[(j + 1).min(GRID)]);
+            let mut r = optim::scalar::minimize_log(objective, a, b, &brent)
+                .map_err(|err| Error::config("sweep", err.to_string()))?;
+            r.evaluations += grid.len();
+            // On a bound of the whole interval, not of the bracket.
+            r.on_bound = if (r.x - lo).abs() <= 1e-9 * lo {
+                Some(optim::problem::Side::Lower)
+            } else if (r.x - hi).abs() <= 1e-9 * hi {
+                Some(optim::problem::Side::Upper)
+            } else {
+                None
+            };
             let best = e.evaluate(&h.fuzzy(alpha, r.x, [1.0, 1.0, 0.0, 1.0]));
             bar.inc(1);
             Ok(SweepPoint {

@@ -299,7 +299,7 @@ fn write_files(
     ));
     let paper = super::report::PAPER_TABLE1;
     front.series.push(Series::points(
-        "paper, Table 1 (its plant)",
+        "paper (Table 1)",
         paper.iter().map(|p| p[4]).collect(),
         paper.iter().map(|p| p[5]).collect(),
     ));
