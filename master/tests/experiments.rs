@@ -218,7 +218,7 @@ fn ctrl_c_leaves_a_resumable_checkpoint() {
     let full = common::scratch("exp-ctrlc-full");
     master(&args, &full);
     let out = common::scratch("exp-ctrlc");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_master"))
+    let child = Command::new(env!("CARGO_BIN_EXE_master"))
         .args(args)
         .arg("--fmu-dir")
         .arg(common::fmu_dir())
