@@ -155,19 +155,19 @@ impl<M: Fmi2Model> Instance<M> {
     /// constant; afterwards inputs and tunable parameters; in continuous-time mode only
     /// continuous inputs.
     pub fn check_settable(&self, spec: &VarSpec) -> CallResult {
-        let initial = spec.effective_initial();
-        let has_exact_or_approx = matches!(
-            initial,
-            Some(crate::vars::Initial::Exact | crate::vars::Initial::Approx)
-        );
         let ok = match self.state {
-            State::Instantiated | State::InitializationMode => {
-                spec.variability != Variability::Constant && has_exact_or_approx
-            }
+            // The common case first: inputs between steps.
             State::StepComplete | State::EventMode => {
                 spec.causality == Causality::Input
                     || (spec.causality == Causality::Parameter
                         && spec.variability == Variability::Tunable)
+            }
+            State::Instantiated | State::InitializationMode => {
+                spec.variability != Variability::Constant
+                    && matches!(
+                        spec.effective_initial(),
+                        Some(crate::vars::Initial::Exact | crate::vars::Initial::Approx)
+                    )
             }
             State::ContinuousTimeMode => {
                 spec.causality == Causality::Input && spec.variability == Variability::Continuous

@@ -53,12 +53,16 @@ impl Controller {
         Ok(())
     }
 
-    fn outputs(&self) -> ModelResult<ControllerOutputs> {
+    /// Output `i` (0..6: tau_1..3, U_1..3): the held value, or in Initialization Mode the
+    /// law at the current inputs with I = 0.
+    fn output(&self, i: usize) -> ModelResult<f64> {
+        let pick = |o: &ControllerOutputs| if i < 3 { o.tau[i] } else { o.u[i - 3] };
         if self.initialized {
-            Ok(self.held)
+            Ok(pick(&self.held))
         } else {
             self.core
                 .evaluate(&self.inputs)
+                .map(|o| pick(&o))
                 .map_err(|e| ModelError::error(e.to_string()))
         }
     }
@@ -106,8 +110,9 @@ impl Fmi2Model for Controller {
             Vr::QdRef1 | Vr::QdRef2 | Vr::QdRef3 => i.qd_ref[v as usize - Vr::QdRef1 as usize],
             Vr::Q1 | Vr::Q2 | Vr::Q3 => i.q[v as usize - Vr::Q1 as usize],
             Vr::Qd1 | Vr::Qd2 | Vr::Qd3 => i.qd[v as usize - Vr::Qd1 as usize],
-            Vr::Tau1 | Vr::Tau2 | Vr::Tau3 => self.outputs()?.tau[v as usize - Vr::Tau1 as usize],
-            Vr::U1 | Vr::U2 | Vr::U3 => self.outputs()?.u[v as usize - Vr::U1 as usize],
+            Vr::Tau1 | Vr::Tau2 | Vr::Tau3 | Vr::U1 | Vr::U2 | Vr::U3 => {
+                self.output(v as usize - Vr::Tau1 as usize)?
+            }
             Vr::Alpha => p.alpha,
             Vr::Ku => p.ku,
             Vr::Kp => p.kp,
