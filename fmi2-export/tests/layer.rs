@@ -287,6 +287,9 @@ fn every_function_in_every_state_follows_the_state_machine() {
             }
         }
     }
+    eprintln!(
+        "state machine: {forbidden_checked} forbidden and {allowed_checked} allowed (state, function) calls checked"
+    );
     assert!(forbidden_checked > 150, "{forbidden_checked}");
     assert!(allowed_checked > 100, "{allowed_checked}");
 }
