@@ -32,6 +32,7 @@ fn fmi_loop_equals_direct_loop_to_1e_12() {
     assert_eq!(fmi.columns, direct.columns);
     assert_eq!(fmi.n_rows(), 4001);
     let d = max_diff(&fmi.data, &direct.data);
+    eprintln!("FMI loop vs direct loop, default parameters: max |difference| = {d:e}");
     assert!(d <= 1e-12, "FMI and direct loops differ by {d}");
 
     // With other gains, another reducer and alpha, through parameters set per run.
