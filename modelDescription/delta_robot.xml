@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="delta_robot" guid="{d7cdfcd7-36c1-5ca7-a412-eb6262d0efe3}" description="Delta parallel robot: Codourey&apos;s lumped-mass rigid-body dynamics with viscous and Coulomb friction (Lu &amp; Liu 2016, Eq. 1-7); joint torques in, joint angles, rates and platform position out" author="it2flc-delta project" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="delta_robot" guid="{2762e715-ec6a-5117-93a5-b7d92e559471}" description="Delta parallel robot: Codourey&apos;s lumped-mass rigid-body dynamics with viscous and Coulomb friction (Lu &amp; Liu 2016, Eq. 1-7); joint torques in, joint angles, rates and platform position out" author="it2flc-delta project" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="delta_robot" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="delta_robot" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false"/>
   <UnitDefinitions>
@@ -44,6 +44,7 @@
     <Category name="logStatusDiscard" description="Reasons for fmi2Discard"/>
     <Category name="logStatusError" description="Reasons for fmi2Error"/>
     <Category name="logStatusFatal" description="Reasons for fmi2Fatal"/>
+    <Category name="logAll" description="All of the categories above"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
@@ -239,15 +240,15 @@
       <Unknown index="7" dependencies="38"/>
       <Unknown index="8" dependencies="39"/>
       <Unknown index="9" dependencies="40"/>
-      <Unknown index="10" dependencies="4 5 6"/>
-      <Unknown index="11" dependencies="4 5 6"/>
-      <Unknown index="12" dependencies="4 5 6"/>
-      <Unknown index="13" dependencies="7"/>
-      <Unknown index="14" dependencies="8"/>
-      <Unknown index="15" dependencies="9"/>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9"/>
-      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9"/>
-      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13" dependencies="38"/>
+      <Unknown index="14" dependencies="39"/>
+      <Unknown index="15" dependencies="40"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

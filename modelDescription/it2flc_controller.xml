@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="it2flc_controller" guid="{c27db35a-2dcc-5e04-b57a-2f085cac471a}" description="PID-type interval type-2 fuzzy logic controller for the three joints of a Delta robot (Lu &amp; Liu 2016), sampled with zero-order hold; plain PID mode" author="it2flc-delta project" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="it2flc_controller" guid="{146bbb4b-3535-5d51-a745-8f3c858c73be}" description="PID-type interval type-2 fuzzy logic controller for the three joints of a Delta robot (Lu &amp; Liu 2016), sampled with zero-order hold; plain PID mode" author="it2flc-delta project" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="it2flc_controller" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -40,6 +40,7 @@
     <Category name="logStatusDiscard" description="Reasons for fmi2Discard"/>
     <Category name="logStatusError" description="Reasons for fmi2Error"/>
     <Category name="logStatusFatal" description="Reasons for fmi2Fatal"/>
+    <Category name="logAll" description="All of the categories above"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
@@ -190,12 +191,12 @@
       <Unknown index="18" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

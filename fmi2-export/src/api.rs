@@ -44,14 +44,19 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 /// been freed. A pointer to some other live object is detected by its tag with high
 /// probability, but the standard makes it the importer's duty not to pass one.
 unsafe fn instance_mut<'a, M: Fmi2Model>(c: Fmi2Component) -> Option<&'a mut Instance<M>> {
-    if c.is_null() {
+    if c.is_null() || !(c as usize).is_multiple_of(std::mem::align_of::<Instance<M>>()) {
         return None;
     }
-    // SAFETY: per this function's contract `c` came from `Box::into_raw(Box<Instance<M>>)` in
-    // `instantiate::<M>` and is still alive; the importer calls one instance from one thread at
-    // a time (FMI 2.0 section 2.1.4), so this is the only reference.
-    let inst = unsafe { &mut *(c as *mut Instance<M>) };
-    (inst.tag == instance_tag(M::INFO.model_identifier)).then_some(inst)
+    // SAFETY: per this function's contract `c` points to a live allocation of ours; `Instance`
+    // is `repr(C)` with the `u64` tag first, so reading it needs no reference to the whole.
+    let tag = unsafe { std::ptr::read(c as *const u64) };
+    if tag != instance_tag(M::INFO.model_identifier) {
+        return None;
+    }
+    // SAFETY: the tag says `c` came from `Box::into_raw(Box<Instance<M>>)` in
+    // `instantiate::<M>` and is not freed (freeing clears the tag); the importer calls one
+    // instance from one thread at a time (FMI 2.0 section 2.1.4), so this is the only reference.
+    Some(unsafe { &mut *(c as *mut Instance<M>) })
 }
 
 /// The boundary every instance function goes through (see the module docs).
@@ -80,12 +85,17 @@ unsafe fn call<M: Fmi2Model>(
         if inst.poisoned
             && !matches!(
                 function,
-                Function::Reset | Function::FreeInstance | Function::SetDebugLogging
+                Function::Reset
+                    | Function::FreeInstance
+                    | Function::SetDebugLogging
+                    | Function::SetFmuState
+                    | Function::DeSerializeFmuState
+                    | Function::FreeFmuState
             )
         {
             return Err(Failure::error(format!(
-                "{name}: the instance was poisoned by an internal error; only fmi2Reset and \
-                 fmi2FreeInstance are possible"
+                "{name}: the instance was poisoned by an internal error; only fmi2Reset, \
+                 fmi2SetFMUstate and fmi2FreeInstance are possible"
             )));
         }
         if !inst.state.is_in(allowed(function)) {
@@ -287,7 +297,32 @@ pub unsafe fn instantiate<M: Fmi2Model>(
         ));
         Box::into_raw(Box::new(inst)) as Fmi2Component
     }));
-    outcome.unwrap_or(std::ptr::null_mut())
+    outcome.unwrap_or_else(|payload| {
+        // Report the panic through the importer's logger if there is one.
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            if functions.is_null() {
+                return;
+            }
+            // SAFETY: non-null, and per contract a valid fmi2CallbackFunctions.
+            let functions = unsafe { *functions };
+            // SAFETY: null or a valid C string per contract.
+            let name = unsafe { c_str(instance_name) }.unwrap_or("?");
+            let logger = Logger::new(
+                functions.logger,
+                functions.component_environment,
+                name,
+                false,
+            );
+            logger.status(
+                Fmi2Status::Error,
+                &format!(
+                    "fmi2Instantiate: internal error (panic): {}",
+                    panic_message(&*payload)
+                ),
+            );
+        }));
+        std::ptr::null_mut()
+    })
 }
 
 /// `fmi2FreeInstance`.
@@ -309,7 +344,15 @@ pub unsafe fn free_instance<M: Fmi2Model>(c: Fmi2Component) {
     let _ = catch_unwind(|| {
         // SAFETY: `call` confirmed `c` is a live `Instance<M>` created by `Box::into_raw`;
         // ownership returns to the Box here and the importer must not use `c` again.
-        drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
+        let mut inst = unsafe { Box::from_raw(c as *mut Instance<M>) };
+        // A stale copy of the pointer no longer passes the tag check.
+        inst.tag = 0;
+        for state in std::mem::take(&mut inst.live_states) {
+            // SAFETY: every address in `live_states` is a SavedState<M> from Box::into_raw
+            // that this instance handed out and that was not freed (freeing removes it).
+            let mut saved = unsafe { Box::from_raw(state as *mut SavedState<M>) };
+            saved.tag = 0;
+        }
     });
 }
 
@@ -403,11 +446,9 @@ pub unsafe fn setup_experiment<M: Fmi2Model>(
                         "startTime {start_time} is not finite"
                     )));
                 }
-                if tolerance_defined != FMI2_FALSE && !(tolerance.is_finite() && tolerance > 0.0) {
-                    return Err(Failure::error(format!(
-                        "tolerance {tolerance} is not positive"
-                    )));
-                }
+                // A Co-Simulation FMU may ignore the tolerance: a bad one is only a warning.
+                let tolerance_ok =
+                    tolerance_defined == FMI2_FALSE || (tolerance.is_finite() && tolerance > 0.0);
                 let stop = if stop_time_defined != FMI2_FALSE {
                     if !(stop_time.is_finite() && stop_time >= start_time) {
                         return Err(Failure::error(format!(
@@ -421,6 +462,15 @@ pub unsafe fn setup_experiment<M: Fmi2Model>(
                 inst.start_time = start_time;
                 inst.time = start_time;
                 inst.stop_time = stop;
+                if !tolerance_ok {
+                    inst.logger.status(
+                        Fmi2Status::Warning,
+                        &format!(
+                            "fmi2SetupExperiment: tolerance {tolerance} is not positive; ignored"
+                        ),
+                    );
+                    return Ok(Fmi2Status::Warning);
+                }
                 Ok(Fmi2Status::Ok)
             },
         )
@@ -699,8 +749,28 @@ fn restore<M: Fmi2Model>(inst: &mut Instance<M>, model: M, layer: &LayerSnapshot
              Co-Simulation)",
         ));
     }
-    if matches!(layer.state, State::Error | State::Fatal) {
-        return Err(Failure::error("the FMU state was saved in the error state"));
+    let allowed_states: &[State] = if is_me {
+        &[
+            State::Instantiated,
+            State::InitializationMode,
+            State::EventMode,
+            State::ContinuousTimeMode,
+            State::Terminated,
+        ]
+    } else {
+        &[
+            State::Instantiated,
+            State::InitializationMode,
+            State::StepComplete,
+            State::StepFailed,
+            State::Terminated,
+        ]
+    };
+    if !allowed_states.contains(&layer.state) {
+        return Err(Failure::error(format!(
+            "the FMU state holds state-machine state {}, which this interface cannot restore",
+            layer.state.name()
+        )));
     }
     inst.model = model;
     inst.state = layer.state;
@@ -717,11 +787,20 @@ fn restore<M: Fmi2Model>(inst: &mut Instance<M>, model: M, layer: &LayerSnapshot
 /// # Safety
 /// `state` is null or a pointer made by this library's `fmi2GetFMUstate` /
 /// `fmi2DeSerializeFMUstate` and not yet freed.
-unsafe fn saved_state<'a, M: Fmi2Model>(state: Fmi2FmuState) -> CallResult<&'a mut SavedState<M>> {
+unsafe fn saved_state<'a, M: Fmi2Model>(
+    inst: &Instance<M>,
+    state: Fmi2FmuState,
+) -> CallResult<&'a mut SavedState<M>> {
     if state.is_null() {
         return Err(Failure::error("FMUstate is NULL"));
     }
-    // SAFETY: per contract `state` came from `Box::into_raw(Box<SavedState<M>>)` and is alive.
+    if !inst.live_states.contains(&(state as usize)) {
+        return Err(Failure::error(
+            "FMUstate is not a live FMU state of this instance (freed, or from another instance)",
+        ));
+    }
+    // SAFETY: the address is in `live_states`: a SavedState<M> from Box::into_raw that this
+    // instance handed out and has not freed.
     let saved = unsafe { &mut *(state as *mut SavedState<M>) };
     if saved.tag != state_tag(M::INFO.model_identifier) {
         return Err(Failure::error("FMUstate is not an FMU state of this FMU"));
@@ -750,8 +829,9 @@ pub unsafe fn get_fmu_state<M: Fmi2Model>(
                     serialized: None,
                 };
                 *slot = Box::into_raw(Box::new(saved)) as Fmi2FmuState;
+                inst.live_states.push(*slot as usize);
             } else {
-                let saved = saved_state::<M>(*slot)?;
+                let saved = saved_state::<M>(inst, *slot)?;
                 saved.model.clone_from(&inst.model);
                 saved.layer = layer;
                 saved.serialized = None;
@@ -769,7 +849,7 @@ pub unsafe fn set_fmu_state<M: Fmi2Model>(c: Fmi2Component, fmu_state: Fmi2FmuSt
     // SAFETY: forwarded contract.
     unsafe {
         call::<M>(c, Function::SetFmuState, String::new, |inst| {
-            let saved = saved_state::<M>(fmu_state)?;
+            let saved = saved_state::<M>(inst, fmu_state)?;
             let (model, layer) = (saved.model.clone(), saved.layer.clone());
             restore(inst, model, &layer)?;
             inst.log_event(&format!("FMU state restored at t = {}", inst.time));
@@ -788,15 +868,22 @@ pub unsafe fn free_fmu_state<M: Fmi2Model>(
 ) -> Fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        call::<M>(c, Function::FreeFmuState, String::new, |_| {
+        call::<M>(c, Function::FreeFmuState, String::new, |inst| {
+            // "If a null pointer is provided, the call is ignored" (section 2.1.8).
+            if fmu_state.is_null() {
+                return Ok(Fmi2Status::Ok);
+            }
             let slot = out(fmu_state, "FMUstate")?;
             if slot.is_null() {
                 return Ok(Fmi2Status::Ok);
             }
-            saved_state::<M>(*slot)?;
-            // SAFETY: `saved_state` confirmed the pointer is a live SavedState<M> from
-            // Box::into_raw; ownership goes back to a Box and the slot is cleared.
-            drop(Box::from_raw(*slot as *mut SavedState<M>));
+            saved_state::<M>(inst, *slot)?;
+            inst.live_states.retain(|&a| a != *slot as usize);
+            // SAFETY: `saved_state` confirmed the pointer is a live SavedState<M> of this
+            // instance from Box::into_raw; ownership goes back to a Box and the slot is cleared.
+            let mut saved = Box::from_raw(*slot as *mut SavedState<M>);
+            saved.tag = 0;
+            drop(saved);
             *slot = std::ptr::null_mut();
             Ok(Fmi2Status::Ok)
         })
@@ -828,7 +915,7 @@ pub unsafe fn serialized_fmu_state_size<M: Fmi2Model>(
     unsafe {
         call::<M>(c, Function::SerializedFmuStateSize, String::new, |inst| {
             let size = out(size, "size")?;
-            let saved = saved_state::<M>(fmu_state)?;
+            let saved = saved_state::<M>(inst, fmu_state)?;
             *size = serialized(inst, saved)?.len();
             Ok(Fmi2Status::Ok)
         })
@@ -852,7 +939,7 @@ pub unsafe fn serialize_fmu_state<M: Fmi2Model>(
             Function::SerializeFmuState,
             || format!("size={size}"),
             |inst| {
-                let saved = saved_state::<M>(fmu_state)?;
+                let saved = saved_state::<M>(inst, fmu_state)?;
                 let data = serialized(inst, saved)?;
                 if size < data.len() {
                     return Err(Failure::error(format!(
@@ -909,8 +996,9 @@ pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
                         serialized: Some(data.to_vec()),
                     };
                     *slot = Box::into_raw(Box::new(saved)) as Fmi2FmuState;
+                    inst.live_states.push(*slot as usize);
                 } else {
-                    let saved = saved_state::<M>(*slot)?;
+                    let saved = saved_state::<M>(inst, *slot)?;
                     saved.model = model;
                     saved.layer = layer;
                     saved.serialized = Some(data.to_vec());
@@ -1034,6 +1122,14 @@ pub unsafe fn set_time<M: Fmi2Model>(c: Fmi2Component, time: Fmi2Real) -> Fmi2St
                 Ok(Fmi2Status::Ok)
             },
         )
+    }
+}
+
+/// An `fmi2Discard`: the standard's answer for a status the slave cannot give (section 4.2.3).
+fn discard(message: String) -> Failure {
+    Failure {
+        status: Fmi2Status::Discard,
+        message,
     }
 }
 
@@ -1327,7 +1423,7 @@ pub unsafe fn get_status<M: Fmi2Model>(
             || format!("kind={kind}"),
             |_| {
                 let _ = out(value, "value")?;
-                Err(Failure::error(format!(
+                Err(discard(format!(
                     "status kind {kind} is not available from fmi2GetStatus: no step is ever pending"
                 )))
             },
@@ -1353,7 +1449,7 @@ pub unsafe fn get_real_status<M: Fmi2Model>(
             |inst| {
                 let value = out(value, "value")?;
                 if kind != FMI2_LAST_SUCCESSFUL_TIME {
-                    return Err(Failure::error(format!(
+                    return Err(discard(format!(
                         "status kind {kind} is not a Real status (only fmi2LastSuccessfulTime)"
                     )));
                 }
@@ -1381,7 +1477,7 @@ pub unsafe fn get_integer_status<M: Fmi2Model>(
             || format!("kind={kind}"),
             |_| {
                 let _ = out(value, "value")?;
-                Err(Failure::error(format!(
+                Err(discard(format!(
                     "status kind {kind} is not an Integer status"
                 )))
             },
@@ -1407,7 +1503,7 @@ pub unsafe fn get_boolean_status<M: Fmi2Model>(
             |inst| {
                 let value = out(value, "value")?;
                 if kind != FMI2_TERMINATED {
-                    return Err(Failure::error(format!(
+                    return Err(discard(format!(
                         "status kind {kind} is not a Boolean status (only fmi2Terminated)"
                     )));
                 }
@@ -1439,7 +1535,7 @@ pub unsafe fn get_string_status<M: Fmi2Model>(
             || format!("kind={kind}"),
             |_| {
                 let _ = out(value, "value")?;
-                Err(Failure::error(format!(
+                Err(discard(format!(
                     "status kind {kind} is not available: no step is ever pending"
                 )))
             },

@@ -42,8 +42,9 @@ pub struct LayerSnapshot {
     pub model_exchange: bool,
 }
 
-/// A saved FMU state: what `fmi2FMUstate` points to.
+/// A saved FMU state: what `fmi2FMUstate` points to (`repr(C)`, tag first).
 #[derive(Clone, Debug)]
+#[repr(C)]
 pub struct SavedState<M> {
     /// Tag that identifies a pointer as a saved state of this model type.
     pub(crate) tag: u64,
@@ -169,7 +170,10 @@ pub fn deserialize<M: Fmi2Model>(bytes: &[u8], guid: &str) -> Result<(M, LayerSn
         .model
         .check_restored()
         .map_err(|e| format!("serialized FMU state holds an invalid model: {e}"))?;
-    if !decoded.layer.time.is_finite() || !decoded.layer.start_time.is_finite() {
+    if !decoded.layer.time.is_finite()
+        || !decoded.layer.start_time.is_finite()
+        || decoded.layer.stop_time.is_some_and(|t| !t.is_finite())
+    {
         return Err("serialized FMU state holds a non-finite time".into());
     }
     Ok((decoded.model, decoded.layer))

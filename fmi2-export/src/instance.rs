@@ -74,9 +74,13 @@ impl From<ModelError> for Failure {
 /// Result of the body of an API function.
 pub type CallResult<T = ()> = Result<T, Failure>;
 
-/// One instance (what `fmi2Component` points to).
+/// One instance (what `fmi2Component` points to). `repr(C)` with the tag first, so that the
+/// layer can read the tag of a pointer before it forms a reference to an instance.
+#[repr(C)]
 pub struct Instance<M: Fmi2Model> {
     pub(crate) tag: u64,
+    /// Addresses of the FMU states this instance handed out and has not freed yet.
+    pub(crate) live_states: Vec<usize>,
     /// The model.
     pub model: M,
     /// The interface of this instance.
@@ -104,6 +108,7 @@ impl<M: Fmi2Model> Instance<M> {
     pub fn new(interface: Interface, logger: Logger, guid: String) -> Self {
         Instance {
             tag: instance_tag(M::INFO.model_identifier),
+            live_states: Vec::new(),
             model: M::instantiate(),
             interface,
             state: State::Instantiated,
@@ -162,15 +167,27 @@ impl<M: Fmi2Model> Instance<M> {
                     || (spec.causality == Causality::Parameter
                         && spec.variability == Variability::Tunable)
             }
-            State::Instantiated | State::InitializationMode => {
+            // Instantiated: anything with initial exact or approx; Initialization Mode: initial
+            // exact or inputs (FMI 2.0 table footnotes 1 and 3).
+            State::Instantiated => {
                 spec.variability != Variability::Constant
                     && matches!(
                         spec.effective_initial(),
                         Some(crate::vars::Initial::Exact | crate::vars::Initial::Approx)
                     )
             }
+            State::InitializationMode => {
+                spec.variability != Variability::Constant
+                    && (spec.causality == Causality::Input
+                        || spec.effective_initial() == Some(crate::vars::Initial::Exact))
+            }
+            // Continuous inputs, and continuous-time states (footnote 5, as clarified in 2.0.1).
             State::ContinuousTimeMode => {
-                spec.causality == Causality::Input && spec.variability == Variability::Continuous
+                spec.variability == Variability::Continuous
+                    && (spec.causality == Causality::Input
+                        || M::VARIABLES
+                            .iter()
+                            .any(|d| d.derivative_of == Some(spec.name)))
             }
             _ => false,
         };

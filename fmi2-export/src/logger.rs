@@ -10,7 +10,8 @@
 //! Policy: `logStatusError` and `logStatusFatal` are on from instantiation whatever `loggingOn`
 //! says (an importer must be able to learn why a call failed); the other categories follow
 //! `loggingOn` of `fmi2Instantiate` and can be switched one by one with `fmi2SetDebugLogging`,
-//! which with `nCategories = 0` switches them all.
+//! which with `nCategories = 0` (or the name `logAll`) switches them all; only naming
+//! `logStatusError` or `logStatusFatal` switches those off.
 
 use std::ffi::CString;
 
@@ -129,7 +130,7 @@ impl Logger {
     /// Switches the category named `name` (`logAll` switches all); false if the name is unknown.
     pub fn set_category(&mut self, name: &str, on: bool) -> bool {
         if name == Category::ALL_NAME {
-            self.enabled = if on { 0xff } else { 0 };
+            self.set_all(on);
             return true;
         }
         match Category::ALL.iter().find(|(c, _)| c.name() == name) {
@@ -159,18 +160,21 @@ impl Logger {
             return;
         };
         let category = to_cstring(category.name());
-        let message = to_cstring(message);
+        // The message is the format string itself, with every '%' doubled and no variadic
+        // argument: printf-style loggers print it unchanged, and so do loggers that ignore
+        // the variadic part and print the format (as some importers do).
+        let format = to_cstring(&message.replace('%', "%%"));
         // SAFETY: the callback was given by the importer in fmi2Instantiate with the
         // fmi2CallbackLogger signature; every string passed is a valid NUL-terminated C string
-        // that outlives the call, and the format "%s" consumes exactly the one vararg given.
+        // that outlives the call, and the format has no conversion (only "%%"), so it reads
+        // no variadic argument.
         unsafe {
             callback(
                 self.environment,
                 self.instance_name.as_ptr(),
                 status,
                 category.as_ptr(),
-                c"%s".as_ptr(),
-                message.as_ptr(),
+                format.as_ptr(),
             );
         }
     }

@@ -150,9 +150,17 @@ pub const fn allowed(function: Function) -> u16 {
             S::Terminated,
             S::Error,
         ]),
-        F::GetDerivatives => m(&[S::EventMode, S::ContinuousTimeMode, S::Terminated, S::Error]),
+        // Initialization Mode too: table of section 3.2.3 and the 2.0.1 erratum.
+        F::GetDerivatives => m(&[
+            S::InitializationMode,
+            S::EventMode,
+            S::ContinuousTimeMode,
+            S::Terminated,
+            S::Error,
+        ]),
         F::GetNominalsOfContinuousStates => m(&[
             S::Instantiated,
+            S::InitializationMode,
             S::EventMode,
             S::ContinuousTimeMode,
             S::Terminated,

@@ -84,32 +84,30 @@ pub struct LogRecorder {
     entries: std::sync::Mutex<Vec<LogEntry>>,
 }
 
-/// The logger with the fixed arguments of fmi2CallbackLogger plus the one `%s` argument the
-/// layer passes. (FMPy's ctypes logger is declared the same way, without the variadic part.)
+/// A logger with the fixed arguments of fmi2CallbackLogger. The layer never passes a variadic
+/// argument (its format string is the message with '%' doubled), so the fixed part is all
+/// there is to read.
 unsafe extern "C" fn record(
     env: crate::types::Fmi2ComponentEnvironment,
     _name: crate::types::Fmi2String,
     status: crate::types::Fmi2Status,
     category: crate::types::Fmi2String,
     message: crate::types::Fmi2String,
-    arg: *const std::ffi::c_char,
 ) {
     // SAFETY: env is the &LogRecorder given in `callbacks`, which outlives the instance; the
-    // strings are valid C strings from this layer, whose message is always "%s" with `arg`.
-    let (log, category, format, text) = unsafe {
+    // strings are valid C strings from this layer.
+    let (log, category, message) = unsafe {
         (
             &*(env as *const LogRecorder),
             std::ffi::CStr::from_ptr(category),
             std::ffi::CStr::from_ptr(message),
-            std::ffi::CStr::from_ptr(arg),
         )
     };
-    debug_assert_eq!(format.to_bytes(), b"%s");
     if let Ok(mut entries) = log.entries.lock() {
         entries.push((
             status,
             category.to_string_lossy().into_owned(),
-            text.to_string_lossy().into_owned(),
+            message.to_string_lossy().replace("%%", "%"),
         ));
     }
 }
@@ -123,7 +121,6 @@ impl LogRecorder {
             crate::types::Fmi2Status,
             crate::types::Fmi2String,
             crate::types::Fmi2String,
-            *const std::ffi::c_char,
         );
         type Variadic = unsafe extern "C" fn(
             crate::types::Fmi2ComponentEnvironment,
@@ -134,9 +131,10 @@ impl LogRecorder {
             ...
         );
         let fixed: Fixed = record;
-        // SAFETY: on the C ABIs of linux64 (x86-64 System V, AArch64 AAPCS on Linux) a variadic
-        // call with these arguments passes them exactly as a call of the fixed-argument
-        // function; FMPy relies on the same.
+        // SAFETY: the layer calls the logger with the five fixed arguments only; on the C ABIs
+        // of linux64 (x86-64 System V, AArch64 AAPCS on Linux) such a variadic call passes them
+        // exactly as a call of this fixed-argument function (what a ctypes CFUNCTYPE logger
+        // without the variadic part also relies on). Test-only code.
         let logger: Variadic = unsafe { std::mem::transmute::<Fixed, Variadic>(fixed) };
         crate::types::Fmi2CallbackFunctions {
             logger: Some(logger),

@@ -168,6 +168,10 @@ pub fn render_with_guid<M: Fmi2Model>(guid: &str) -> String {
         c.push_attribute(("description", *description));
         emit(&mut w, Event::Empty(c));
     }
+    let mut all = BytesStart::new("Category");
+    all.push_attribute(("name", Category::ALL_NAME));
+    all.push_attribute(("description", "All of the categories above"));
+    emit(&mut w, Event::Empty(all));
     emit(&mut w, Event::End(BytesEnd::new("LogCategories")));
 
     let (start, stop, step) = info.default_experiment;
@@ -261,7 +265,10 @@ pub fn render_with_guid<M: Fmi2Model>(guid: &str) -> String {
         emit(&mut w, Event::Start(BytesStart::new("InitialUnknowns")));
         for i in initial {
             let v = &vars[i - 1];
-            unknown(&mut w, i, v.initial_depends_on.or(v.depends_on));
+            // Only the Initialization-Mode dependencies; without them the attribute is left
+            // out, which means "depends on all knowns" (never the step-mode list: in
+            // Initialization Mode states are unknowns, parameters knowns).
+            unknown(&mut w, i, v.initial_depends_on);
         }
         emit(&mut w, Event::End(BytesEnd::new("InitialUnknowns")));
     }
@@ -379,6 +386,29 @@ pub fn check<M: Fmi2Model>() -> Vec<String> {
                 if index_of(vars, name).is_none() {
                     problems.push(format!("{at}: depends on unknown variable \"{name}\""));
                 }
+            }
+        }
+        let is_state = |name: &str| vars.iter().any(|d| d.derivative_of == Some(name));
+        let find = |name: &str| vars.iter().find(|x| x.name == name);
+        for name in v.depends_on.unwrap_or(&[]) {
+            if let Some(d) = find(name)
+                && d.causality != Causality::Input
+                && !is_state(name)
+            {
+                problems.push(format!(
+                    "{at}: depends on \"{name}\", which is neither an input nor a state"
+                ));
+            }
+        }
+        for name in v.initial_depends_on.unwrap_or(&[]) {
+            if let Some(d) = find(name)
+                && d.causality != Causality::Input
+                && d.effective_initial() != Some(Initial::Exact)
+            {
+                problems.push(format!(
+                    "{at}: in Initialization Mode depends on \"{name}\", which is neither an \
+                     input nor a variable with initial=\"exact\""
+                ));
             }
         }
         if v.depends_on.is_some() && v.causality != Causality::Output && v.derivative_of.is_none() {

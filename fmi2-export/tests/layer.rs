@@ -436,9 +436,6 @@ fn null_pointers_unknown_references_and_bad_values_are_errors_with_messages() {
             ("argument value is NULL", |c| {
                 fmi2GetBooleanStatus(c, FMI2_TERMINATED, null_mut())
             }),
-            ("not a Real status", |c| {
-                fmi2GetRealStatus(c, FMI2_TERMINATED, [0.0].as_mut_ptr())
-            }),
             ("variable \"y\": value NaN is not finite", |c| {
                 fmi2SetInteger(c, [VR_FAULT].as_ptr(), 1, [3].as_ptr());
                 fmi2GetReal(c, [VR_Y].as_ptr(), 1, [0.0].as_mut_ptr())
@@ -694,7 +691,7 @@ fn fmu_state_get_set_and_serialize_round_trip_exactly() {
             fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size),
             Fmi2Status::Ok
         );
-        let reference = run_steps_from_state(c, state, u);
+        let reference = run_steps_from_state(c, &log, state, u);
         let other_log = Log::default();
         let d = instance_in(&other_log, FMI2_CO_SIMULATION, State::Instantiated).unwrap();
         let mut restored: Fmi2FmuState = null_mut();
@@ -702,7 +699,7 @@ fn fmu_state_get_set_and_serialize_round_trip_exactly() {
             fmi2DeSerializeFMUstate(d, bytes.as_ptr(), size, &mut restored),
             Fmi2Status::Ok
         );
-        let from_bytes = run_steps_from_state(d, restored, u);
+        let from_bytes = run_steps_from_state(d, &other_log, restored, u);
         assert_eq!(reference, from_bytes);
         assert_eq!(fmi2FreeFMUstate(d, &mut restored), Fmi2Status::Ok);
         assert!(restored.is_null());
@@ -753,12 +750,18 @@ fn fmu_state_get_set_and_serialize_round_trip_exactly() {
 
 fn run_steps_from_state(
     c: Fmi2Component,
+    log: &Log,
     state: Fmi2FmuState,
     u: impl Fn(usize) -> f64,
 ) -> Vec<f64> {
     // SAFETY: see the file-wide note.
     unsafe {
-        assert_eq!(fmi2SetFMUstate(c, state), Fmi2Status::Ok);
+        assert_eq!(
+            fmi2SetFMUstate(c, state),
+            Fmi2Status::Ok,
+            "{:?}",
+            log.entries()
+        );
     }
     // The state was saved at t = 0.5 (after 20 + 30 steps of 0.01).
     run_steps(c, 0.5, 25, u)
@@ -852,4 +855,87 @@ fn model_description_of_the_lag_is_sound() {
         fmi2_export::xml::guid::<Lag>()
     );
     fmi2_export::testing::check_start_values::<Lag>().unwrap();
+}
+
+#[test]
+fn unavailable_statuses_are_discards_and_change_nothing() {
+    let log = Log::default();
+    let c = instance_in(&log, FMI2_CO_SIMULATION, State::StepComplete).unwrap();
+    // SAFETY: see the file-wide note.
+    unsafe {
+        let mut status = Fmi2Status::Ok;
+        assert_eq!(
+            fmi2GetStatus(c, FMI2_DO_STEP_STATUS, &mut status),
+            Fmi2Status::Discard
+        );
+        assert!(logged(&log, "no step is ever pending"));
+        assert_eq!(
+            fmi2GetRealStatus(c, FMI2_TERMINATED, &mut 0.0),
+            Fmi2Status::Discard
+        );
+        assert_eq!(
+            fmi2GetIntegerStatus(c, FMI2_DO_STEP_STATUS, &mut 0),
+            Fmi2Status::Discard
+        );
+        // The instance is still usable.
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 0), Fmi2Status::Ok);
+        // A bad tolerance is only a warning.
+        fmi2Reset(c);
+        assert_eq!(
+            fmi2SetupExperiment(c, 1, -1.0, 0.0, 0, 0.0),
+            Fmi2Status::Warning
+        );
+        assert!(logged(&log, "tolerance -1 is not positive"));
+        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn fmu_states_belong_to_their_instance_and_die_with_it() {
+    let log = Log::default();
+    let c = instance_in(&log, FMI2_CO_SIMULATION, State::StepComplete).unwrap();
+    let d = instance_in(&log, FMI2_CO_SIMULATION, State::StepComplete).unwrap();
+    // SAFETY: see the file-wide note; the stale state pointer is only compared with the
+    // instance's list of live states, never dereferenced.
+    unsafe {
+        let mut state: Fmi2FmuState = null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut state), Fmi2Status::Ok);
+        // Another instance does not accept it.
+        assert_eq!(fmi2SetFMUstate(d, state), Fmi2Status::Error);
+        assert!(logged(&log, "not a live FMU state of this instance"));
+        // Freed, its stale copy is refused; a NULL argument is ignored.
+        let stale = state;
+        assert_eq!(fmi2FreeFMUstate(c, &mut state), Fmi2Status::Ok);
+        assert!(state.is_null());
+        assert_eq!(fmi2FreeFMUstate(c, null_mut()), Fmi2Status::Ok);
+        assert_eq!(fmi2SetFMUstate(c, stale), Fmi2Status::Error);
+        // States still outstanding are freed with their instance.
+        let mut a: Fmi2FmuState = null_mut();
+        let mut b: Fmi2FmuState = null_mut();
+        assert_eq!(fmi2Reset(c), Fmi2Status::Ok);
+        assert_eq!(fmi2GetFMUstate(c, &mut a), Fmi2Status::Ok);
+        assert_eq!(fmi2GetFMUstate(c, &mut b), Fmi2Status::Ok);
+        fmi2FreeInstance(c);
+        fmi2FreeInstance(d);
+    }
+}
+
+#[test]
+fn messages_with_percent_signs_arrive_unchanged() {
+    let log = Log::default();
+    let c = instance_in(&log, FMI2_CO_SIMULATION, State::StepComplete).unwrap();
+    // SAFETY: see the file-wide note.
+    unsafe {
+        assert_eq!(
+            fmi2SetDebugLogging(c, 1, 1, [c"logNo%sSuch%d".as_ptr()].as_ptr()),
+            Fmi2Status::Error
+        );
+        assert!(
+            logged(&log, "unknown log category \"logNo%sSuch%d\""),
+            "{:?}",
+            log.entries()
+        );
+        fmi2FreeInstance(c);
+    }
 }

@@ -15,14 +15,15 @@ const fn input(name: &'static str, unit: &'static str, description: &'static str
 }
 
 /// Outputs are held over the communication step (sampled controller): discrete, and with no
-/// direct feedthrough from the inputs at a communication point (SPEC 4 timing).
+/// direct feedthrough from the inputs at a communication point (SPEC 4 timing). In
+/// Initialization Mode they depend on the inputs and the parameters (attribute left out: all
+/// knowns).
 const fn output(name: &'static str, unit: &'static str, description: &'static str) -> VarSpec {
     VarSpec::real(name, OUT)
         .variability(fmi2_export::Variability::Discrete)
         .unit(unit)
         .description(description)
         .depends_on(&[])
-        .initial_depends_on(&INPUT_NAMES)
 }
 
 const fn gain(

@@ -8,8 +8,11 @@
 //!   `ceil(h / h_max)` RK4 sub-steps ([`delta::Plant::do_step`]).
 //! - Model Exchange: states `[q_1, q_2, q_3, qd_1, qd_2, qd_3]`, derivatives from the forward
 //!   dynamics at the current state and torque.
-//! - A state that leaves the workspace or reaches a singularity is an `fmi2Error` whose message
-//!   names it; outputs are never NaN, and a failed step leaves the state as it was.
+//! - A state that leaves the workspace or reaches a singularity is an `fmi2Error` of
+//!   `fmi2DoStep` whose message names it; outputs are never NaN, and a failed step leaves the
+//!   state as it was. In Model Exchange such a trial state of the importer's integrator
+//!   (`fmi2SetContinuousStates`, `fmi2GetDerivatives`) is `fmi2Discard`, so that the
+//!   integrator can shorten its step.
 
 use delta::{Plant, PlantState, RobotParams};
 use fmi2_export::{Fmi2Model, ModelError, ModelInfo, ModelResult, VarSpec};
@@ -178,7 +181,11 @@ impl Fmi2Model for DeltaRobot {
         let mut a = [0.0; 6];
         a.copy_from_slice(x);
         let state = PlantState::from_array(a);
-        self.plant.check_state(&state).map_err(err)?;
+        // A trial state of the importer's integrator outside the workspace: fmi2Discard, so
+        // that the integrator can shorten its step (FMI 2.0 section 2.1.3).
+        self.plant
+            .check_state(&state)
+            .map_err(|e| ModelError::discard(e.to_string()))?;
         self.plant.state = state;
         self.platform = None;
         Ok(())
@@ -188,7 +195,7 @@ impl Fmi2Model for DeltaRobot {
         let d = self
             .plant
             .derivatives(&self.plant.state, self.tau)
-            .map_err(err)?;
+            .map_err(|e| ModelError::discard(e.to_string()))?;
         dx.copy_from_slice(&d);
         Ok(())
     }

@@ -38,11 +38,17 @@ const ALL_KNOWNS: &[&str] = &[
     "q_1", "q_2", "q_3", "qd_1", "qd_2", "qd_3", "tau_1", "tau_2", "tau_3",
 ];
 
-const fn der_q(name: &'static str, of: &'static str, rate: &'static [&'static str]) -> VarSpec {
+const fn der_q(
+    name: &'static str,
+    of: &'static str,
+    rate: &'static [&'static str],
+    initial_rate: &'static [&'static str],
+) -> VarSpec {
     VarSpec::real(name, Causality::Local)
         .unit("rad/s")
         .derivative_of(of)
         .depends_on(rate)
+        .initial_depends_on(initial_rate)
         .description("joint rate (derivative of the joint angle)")
 }
 
@@ -81,9 +87,9 @@ variables! {
         X => position("x", "platform centre x (forward kinematics)"),
         Y => position("y", "platform centre y"),
         Z => position("z", "platform centre z (below the base: negative)"),
-        DerQ1 => der_q("der(q_1)", "q_1", &["qd_1"]),
-        DerQ2 => der_q("der(q_2)", "q_2", &["qd_2"]),
-        DerQ3 => der_q("der(q_3)", "q_3", &["qd_3"]),
+        DerQ1 => der_q("der(q_1)", "q_1", &["qd_1"], &["qd0_1"]),
+        DerQ2 => der_q("der(q_2)", "q_2", &["qd_2"], &["qd0_2"]),
+        DerQ3 => der_q("der(q_3)", "q_3", &["qd_3"], &["qd0_3"]),
         DerQd1 => der_qd("der(qd_1)", "qd_1"),
         DerQd2 => der_qd("der(qd_2)", "qd_2"),
         DerQd3 => der_qd("der(qd_3)", "qd_3"),

@@ -63,7 +63,7 @@ fn co_simulation_matches_the_library() {
 
 #[test]
 fn model_exchange_exposes_states_and_derivatives() {
-    let mut fmu = InProcess::<DeltaRobot>::instantiate(false, false).unwrap();
+    let mut fmu = InProcess::<DeltaRobot>::instantiate(false, true).unwrap();
     assert_eq!(fmu.initialize(), Fmi2Status::Ok);
     assert_eq!(fmu.enter_continuous_time_mode(), Fmi2Status::Ok);
     let x0 = fmu.get_continuous_states(6).unwrap();
@@ -82,10 +82,11 @@ fn model_exchange_exposes_states_and_derivatives() {
     // The der(...) variables read the same.
     let der: Vec<u32> = (Vr::DerQ1 as u32..=Vr::DerQd3 as u32).collect();
     assert_eq!(fmu.get_real(&der).unwrap(), want.to_vec());
-    // A state outside the workspace is refused, naming why.
+    // A trial state outside the workspace is discarded (the integrator may shorten its step),
+    // naming why (under logStatusDiscard, logged in debug mode); the instance stays usable.
     assert_eq!(
         fmu.set_continuous_states(&[2.5, 2.5, 2.5, 0.0, 0.0, 0.0]),
-        Fmi2Status::Error
+        Fmi2Status::Discard
     );
     assert!(
         fmu.last_message().contains("workspace"),
