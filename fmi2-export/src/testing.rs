@@ -399,3 +399,46 @@ impl<M: Fmi2Model> Drop for InProcess<M> {
         unsafe { api::free_instance::<M>(self.component) }
     }
 }
+
+/// A Co-Simulation component of `M` without logger, set up at t = 0 and initialized, for
+/// benchmarks that then drive the exported functions directly. Free it with
+/// [`free_component`].
+pub fn initialized_co_simulation<M: Fmi2Model>() -> crate::types::Fmi2Component {
+    let callbacks = crate::types::Fmi2CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut(),
+    };
+    let guid = crate::logger::to_cstring(&crate::xml::guid::<M>());
+    // SAFETY: every pointer is valid for the calls; the layer copies the callbacks.
+    unsafe {
+        let c = api::instantiate::<M>(
+            c"bench".as_ptr(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &callbacks,
+            0,
+            0,
+        );
+        assert!(!c.is_null(), "fmi2Instantiate failed");
+        assert_eq!(
+            api::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0),
+            Fmi2Status::Ok
+        );
+        assert_eq!(api::enter_initialization_mode::<M>(c), Fmi2Status::Ok);
+        assert_eq!(api::exit_initialization_mode::<M>(c), Fmi2Status::Ok);
+        c
+    }
+}
+
+/// Frees a component made by [`initialized_co_simulation`].
+///
+/// # Safety
+/// `c` is a live component of `M` that is not used afterwards.
+pub unsafe fn free_component<M: Fmi2Model>(c: crate::types::Fmi2Component) {
+    // SAFETY: per the contract, `c` is a live component of `M`, freed once here.
+    unsafe { api::free_instance::<M>(c) }
+}

@@ -3,46 +3,14 @@
 #![allow(unsafe_code)]
 
 use std::hint::black_box;
-use std::ptr::null;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use fmi2_export::types::*;
 use it2_fuzzy::controller::{ControllerInputs, SampledController};
 use it2flc_controller::fmi2_abi::*;
 use it2flc_controller::vars::Vr;
 
 fn abi_step(c: &mut Criterion) {
-    let callbacks = Fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
-    let guid =
-        std::ffi::CString::new(fmi2_export::xml::guid::<it2flc_controller::Controller>()).unwrap();
-    // SAFETY: valid pointers for the duration of the calls; the instance is freed at the end.
-    let inst = unsafe {
-        fmi2Instantiate(
-            c"bench".as_ptr(),
-            FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            null(),
-            &callbacks,
-            0,
-            0,
-        )
-    };
-    assert!(!inst.is_null());
-    // SAFETY: as above.
-    unsafe {
-        assert_eq!(
-            fmi2SetupExperiment(inst, 0, 0.0, 0.0, 0, 0.0),
-            Fmi2Status::Ok
-        );
-        assert_eq!(fmi2EnterInitializationMode(inst), Fmi2Status::Ok);
-        assert_eq!(fmi2ExitInitializationMode(inst), Fmi2Status::Ok);
-    }
+    let inst = fmi2_export::testing::initialized_co_simulation::<it2flc_controller::Controller>();
     let inputs_vr: Vec<u32> = (Vr::QRef1 as u32..=Vr::Qd3 as u32).collect();
     let tau_vr = [Vr::Tau1 as u32, Vr::Tau2 as u32, Vr::Tau3 as u32];
     let mut k = 0u64;
@@ -79,7 +47,7 @@ fn abi_step(c: &mut Criterion) {
         },
     );
     // SAFETY: the instance is alive and not used afterwards.
-    unsafe { fmi2FreeInstance(inst) };
+    unsafe { fmi2_export::testing::free_component::<it2flc_controller::Controller>(inst) };
 
     let mut direct = SampledController::default();
     let mut j = 0u64;

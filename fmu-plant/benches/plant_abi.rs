@@ -6,7 +6,6 @@
 #![allow(unsafe_code)]
 
 use std::hint::black_box;
-use std::ptr::null;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use delta::Plant;
@@ -32,36 +31,7 @@ fn plant_step(c: &mut Criterion) {
     let q0 = delta::DEFAULT_Q0;
     let h = 1e-3;
 
-    let callbacks = Fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
-    let guid = std::ffi::CString::new(fmi2_export::xml::guid::<DeltaRobot>()).unwrap();
-    // SAFETY: valid pointers for the duration of the calls; the instance is freed at the end.
-    let inst = unsafe {
-        fmi2Instantiate(
-            c"bench".as_ptr(),
-            FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            null(),
-            &callbacks,
-            0,
-            0,
-        )
-    };
-    assert!(!inst.is_null());
-    // SAFETY: as above.
-    unsafe {
-        assert_eq!(
-            fmi2SetupExperiment(inst, 0, 0.0, 0.0, 0, 0.0),
-            Fmi2Status::Ok
-        );
-        assert_eq!(fmi2EnterInitializationMode(inst), Fmi2Status::Ok);
-        assert_eq!(fmi2ExitInitializationMode(inst), Fmi2Status::Ok);
-    }
+    let inst = fmi2_export::testing::initialized_co_simulation::<DeltaRobot>();
     let tau_vr = [Vr::Tau1 as u32, Vr::Tau2 as u32, Vr::Tau3 as u32];
     let out_vr = [
         Vr::Q1 as u32,
@@ -92,7 +62,7 @@ fn plant_step(c: &mut Criterion) {
         },
     );
     // SAFETY: the instance is alive and not used afterwards.
-    unsafe { fmi2FreeInstance(inst) };
+    unsafe { fmi2_export::testing::free_component::<DeltaRobot>(inst) };
 
     let mut direct = Plant::default();
     let mut j = 0u64;
