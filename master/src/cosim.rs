@@ -84,6 +84,7 @@ pub struct System {
     /// Recorded after the doStep of each sampled FMU: (column, slot).
     record_sampled: Vec<Vec<(usize, usize)>>,
     geometry_from: Option<(usize, [u32; 4])>,
+    initial_state_of: Option<(usize, [u32; 3])>,
     uses_reference: bool,
 }
 
@@ -241,6 +242,26 @@ impl System {
                 Some((fi, vrs))
             }
         };
+        let initial_state_of = match config
+            .reference
+            .as_ref()
+            .and_then(|r| r.initial_state_of.as_deref())
+        {
+            None => None,
+            Some(name) => {
+                let fi = index_of(name).ok_or_else(|| {
+                    bad(format!(
+                        "[reference] initial_state_of: no FMU named \"{name}\""
+                    ))
+                })?;
+                let mut vrs = [0u32; 3];
+                for (i, slot) in vrs.iter_mut().enumerate() {
+                    *slot = fmus[fi].var(&format!("q0_{}", i + 1))?.vr;
+                }
+                uses_reference = true;
+                Some((fi, vrs))
+            }
+        };
         let sampled: Vec<bool> = config.fmu.iter().map(|f| f.sampled).collect();
         let mut record_at_tk = Vec::new();
         let mut record_sampled = vec![Vec::new(); fmus.len()];
@@ -263,6 +284,7 @@ impl System {
             record_at_tk,
             record_sampled,
             geometry_from,
+            initial_state_of,
             uses_reference,
         })
     }
@@ -556,6 +578,10 @@ impl Runner {
             s.enter_initialization_mode()?;
         }
         self.compute_reference()?;
+        if let (Some((fi, vrs)), Some((_, r))) = (sys.initial_state_of, &self.reference) {
+            let q0 = [r[0][0], r[0][1], r[0][2]];
+            self.slaves[fi].set_real(&vrs, &q0)?;
+        }
         // Two exchange passes in Initialization Mode (gets after sets are allowed there), so
         // that an FMU whose initial outputs depend on its inputs (the controller) passes them
         // on before initialization ends, whatever the order of the FMUs.

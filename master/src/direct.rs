@@ -22,8 +22,10 @@ pub struct DirectLoop {
     pub controller: ControllerParams,
     /// Robot parameters.
     pub robot: RobotParams,
-    /// Initial state.
+    /// Initial state (used when `start_at_reference` is false).
     pub initial: PlantState,
+    /// Start at rest at q_ref(0) (the paper's setting).
+    pub start_at_reference: bool,
     /// Plant RK4 step bound.
     pub h_max: f64,
     /// Communication step.
@@ -38,6 +40,7 @@ impl Default for DirectLoop {
             controller: ControllerParams::default(),
             robot: RobotParams::default(),
             initial: PlantState::default(),
+            start_at_reference: true,
             h_max: delta::DEFAULT_H_MAX,
             step: 1e-3,
             n_steps: 4000,
@@ -86,8 +89,13 @@ impl DirectLoop {
         let lib = |m: String| Error::config("direct loop", m);
         let mut controller =
             SampledController::new(self.controller).map_err(|e| lib(e.to_string()))?;
+        // At rest at q_ref(0), as the FMI loop's `initial_state_of`.
+        let initial = match reference.first() {
+            Some(r) if self.start_at_reference => PlantState::at_rest([r[0], r[1], r[2]]),
+            _ => self.initial,
+        };
         let mut plant =
-            Plant::new(self.robot, self.initial, self.h_max).map_err(|e| lib(e.to_string()))?;
+            Plant::new(self.robot, initial, self.h_max).map_err(|e| lib(e.to_string()))?;
         let h = self.step;
         if reference.len() != self.n_steps + 1 {
             return Err(lib(format!(

@@ -389,13 +389,31 @@ fn tune(
     resume: bool,
     common: &Common,
 ) -> Result<TuneResult> {
+    // A resumed run takes alpha and Ku from the interrupted one (and checks the rest).
+    let previous = resume
+        .then(|| master::experiments::tune::saved_identity(common, "it2"))
+        .flatten();
     let saved = saved_sweep(common);
     let alpha = alpha
+        .or(previous.as_ref().map(|p| p.alpha))
         .or(saved.as_ref().map(|s| s.best_alpha))
         .unwrap_or(0.5);
-    let ku = ku
-        .or(saved.as_ref().and_then(|s| s.at(alpha)).map(|p| p.ku))
-        .unwrap_or(44.0);
+    let swept_ku = saved
+        .as_ref()
+        .and_then(|s| s.points.iter().find(|p| (p.alpha - alpha).abs() < 1e-9))
+        .map(|p| p.ku);
+    let ku = match ku.or(previous.as_ref().map(|p| p.ku)).or(swept_ku) {
+        Some(k) => k,
+        None if (alpha - 0.5).abs() < 1e-12 => 44.0,
+        None => {
+            return Err(Error::config(
+                "tune",
+                format!(
+                    "no Ku for alpha = {alpha}: give --ku, or run `master sweep` into --out first"
+                ),
+            ));
+        }
+    };
     let cfg = TuneConfig {
         label: "it2".into(),
         alpha,
@@ -493,6 +511,10 @@ fn paper(
         s.at(0.0).map(|p| p.ku),
         common,
     )?;
+    if type1.cancelled {
+        eprintln!("master: paper interrupted; report.md not written");
+        return Ok(false);
+    }
     let wall = start.elapsed().as_secs_f64();
     master::experiments::report::write(common, Some(&s), Some(&t), Some(&type1), Some(&pid), wall)?;
     println!(

@@ -71,6 +71,10 @@ pub struct ReferenceConfig {
     /// inverse kinematics; `None` for the SPEC defaults.
     #[serde(default)]
     pub geometry_from: Option<String>,
+    /// The FMU whose parameters q0_1..3 are set to q_ref(t0) in Initialization Mode, so that
+    /// the robot starts at rest on the reference whatever its geometry (SPEC 3).
+    #[serde(default)]
+    pub initial_state_of: Option<String>,
 }
 
 /// A whole system.

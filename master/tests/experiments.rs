@@ -267,3 +267,54 @@ fn ctrl_c_leaves_a_resumable_checkpoint() {
         std::fs::read_to_string(out.join("it2_pareto.csv")).unwrap()
     );
 }
+
+#[test]
+fn resume_refuses_other_settings_and_keeps_alpha_and_ku() {
+    let out = common::scratch("exp-resume-identity");
+    master(
+        &[
+            "tune", "--pop", "10", "--gen", "2", "--alpha", "0.5", "--ku", "40",
+        ],
+        &out,
+    );
+    let refused = Command::new(env!("CARGO_BIN_EXE_master"))
+        .args([
+            "tune", "--pop", "10", "--gen", "3", "--ku", "44", "--resume", "--quiet",
+        ])
+        .arg("--fmu-dir")
+        .arg(common::fmu_dir())
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(!refused.status.success());
+    let stderr = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        stderr.contains("the interrupted run had another alpha/Ku"),
+        "{stderr}"
+    );
+    let refused = Command::new(env!("CARGO_BIN_EXE_master"))
+        .args([
+            "tune",
+            "--pop",
+            "10",
+            "--gen",
+            "3",
+            "--resume",
+            "--no-early-stop",
+            "--quiet",
+        ])
+        .arg("--fmu-dir")
+        .arg(common::fmu_dir())
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("early-stop setting"));
+    // Without --alpha/--ku the resumed run takes them from the interrupted one.
+    master(&["tune", "--pop", "10", "--gen", "3", "--resume"], &out);
+    let summary = json(&out.join("it2_summary.json"));
+    assert_eq!(summary["config"]["ku"], 40.0);
+    assert_eq!(summary["hypervolume"].as_array().unwrap().len(), 3);
+    assert_eq!(summary["responses"].as_array().unwrap().len(), 3);
+}

@@ -107,6 +107,9 @@ pub fn pid(e: &Evaluator, cfg: &PidConfig, common: &Common) -> Result<PidResult>
         let r = optim::pso::minimize(&problem, &pso, Some(&common.cancel))
             .map_err(|err| Error::config("pid", err.to_string()))?;
         bar.finish_and_clear();
+        if r.cancelled {
+            return Err(Error::config("pid", "cancelled (Ctrl-C)"));
+        }
         evaluations += r.evaluations;
         let names = ["Kp", "Ki", "Kd"];
         let on_bound: Vec<String> = r
@@ -122,7 +125,7 @@ pub fn pid(e: &Evaluator, cfg: &PidConfig, common: &Common) -> Result<PidResult>
             .filter(|(_, s)| matches!(s, Some(optim::problem::Side::Upper)))
             .map(|(i, _)| i)
             .collect();
-        if cfg.widen_on_bound && !widened && !upper_hit.is_empty() && !r.cancelled {
+        if cfg.widen_on_bound && !widened && !upper_hit.is_empty() {
             for i in upper_hit {
                 cfg.upper[i] *= 4.0;
             }

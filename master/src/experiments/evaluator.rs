@@ -34,7 +34,7 @@ pub struct Counters {
     pub early_stops: AtomicUsize,
     /// Runs that failed.
     pub failures: AtomicUsize,
-    /// Communication steps simulated in all.
+    /// Communication steps simulated in all (rows - 1 per run).
     pub steps: AtomicUsize,
 }
 

@@ -139,6 +139,13 @@ pub fn write(
         }
         let _ = writeln!(
             s,
+            "The summed RMSE falls with Ku up to the edge of what the 1 ms sampling can take: near the \
+             chosen Ku the torque already alternates from sample to sample at times, and a few per cent \
+             more Ku makes the loop oscillate (f2 grows from about 12 to about 100 N m). The optimum over \
+             alpha is flat (0.1 % between 0.45 and 0.55). Step 2 inherits a Ku without margin.\n"
+        );
+        let _ = writeln!(
+            s,
             "Without integral action (Ki = 0 in step 1) gravity leaves a steady error, so our RMSE and Ku are larger \
              than the paper's would be. Per-alpha values: `sweep.csv`, figure `fig9_rmse_vs_alpha.svg`; control \
              surfaces `fig11_surface_alpha_*.svg`.\n"
@@ -206,6 +213,35 @@ pub fn write(
                 s,
                 "Ours: f1 {:.4} to {:.4}, f2 {:.4} to {:.4}.\n",
                 a.f1, b.f1, b.f2, a.f2
+            );
+        }
+        if !t.responses.is_empty() {
+            let _ = writeln!(
+                s,
+                "How these gains behave (full runs): largest joint error, lowest platform z (the \
+                 trajectory keeps z in [-0.7019, -0.6519] m), largest torque, gains on a bound of \
+                 the search box.\n\n| gains | max abs(e) (rad) | min z (m) | max abs(tau) (N m) | on a bound |\n|---|---|---|---|---|"
+            );
+            for r in &t.responses {
+                let _ = writeln!(
+                    s,
+                    "| {} | {:.4} | {:.4} | {:.1} | {} |",
+                    r.name,
+                    r.max_abs_error,
+                    r.z_min,
+                    r.max_abs_torque,
+                    if r.gains_on_bound.is_empty() {
+                        "-".to_string()
+                    } else {
+                        r.gains_on_bound.join(", ")
+                    }
+                );
+            }
+            s.push('\n');
+            let _ = writeln!(
+                s,
+                "f1 <= 10 admits controllers that let the arms sag far below the trajectory on this \
+                 plant: judge the low-f2 end of the front by its errors, not by f2 alone.\n"
             );
         }
         if let Some(hv) = t.hypervolume.last() {

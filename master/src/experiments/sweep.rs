@@ -88,6 +88,15 @@ pub fn run(e: &Evaluator, cfg: &SweepConfig, common: &Common) -> Result<SweepRes
     }
     let h = ControllerHandles::new(e)?;
     let n = (1.0 / cfg.alpha_step).round() as usize;
+    if ((n as f64) * cfg.alpha_step - 1.0).abs() > 1e-9 {
+        return Err(Error::config(
+            "sweep",
+            format!(
+                "alpha step {} does not divide [0, 1] into equal steps",
+                cfg.alpha_step
+            ),
+        ));
+    }
     let alphas: Vec<f64> = (0..=n)
         .map(|i| (i as f64 * cfg.alpha_step).min(1.0))
         .collect();
@@ -99,6 +108,9 @@ pub fn run(e: &Evaluator, cfg: &SweepConfig, common: &Common) -> Result<SweepRes
     let points: Vec<Result<SweepPoint>> = alphas
         .par_iter()
         .map(|&alpha| {
+            if common.cancel.load(std::sync::atomic::Ordering::Relaxed) {
+                return Err(Error::config("sweep", "cancelled (Ctrl-C)"));
+            }
             let objective = |ku: f64| {
                 let o = e.evaluate(&h.fuzzy(alpha, ku, [1.0, 1.0, 0.0, 1.0]));
                 if o.complete {
@@ -131,11 +143,17 @@ pub fn run(e: &Evaluator, cfg: &SweepConfig, common: &Common) -> Result<SweepRes
             };
             let best = e.evaluate(&h.fuzzy(alpha, r.x, [1.0, 1.0, 0.0, 1.0]));
             bar.inc(1);
+            // An incomplete run (failed somewhere) is never a result.
+            let rmse = if best.complete {
+                best.objectives.rmse
+            } else {
+                [f64::INFINITY; 3]
+            };
             Ok(SweepPoint {
                 alpha,
                 ku: r.x,
-                rmse: best.objectives.rmse,
-                rmse_sum: best.objectives.rmse_sum(),
+                rmse,
+                rmse_sum: rmse.iter().sum(),
                 ku_on_bound: r.on_bound.map(|s| format!("{s:?}").to_lowercase()),
                 evaluations: r.evaluations + 1,
             })

@@ -41,6 +41,34 @@ pub struct TuneConfig {
     pub resume: bool,
 }
 
+/// What a tuning run depends on beyond the NSGA-II settings: written beside its checkpoint,
+/// checked on `--resume` so that a resumed run cannot silently continue another problem.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunIdentity {
+    /// Blurring degree.
+    pub alpha: f64,
+    /// Output scaling factor.
+    pub ku: f64,
+    /// Population.
+    pub pop: usize,
+    /// Seed.
+    pub seed: u64,
+    /// The f1 early-stop limit, if on.
+    pub early_stop_f1: Option<f64>,
+    /// The system description (TOML, with every `--set` and `--algorithm` applied).
+    pub system: String,
+}
+
+fn identity_path(common: &Common, label: &str) -> PathBuf {
+    common.path(&format!("{label}_run.json"))
+}
+
+/// The identity of the tuning run `label` in the output folder, if there is one.
+pub fn saved_identity(common: &Common, label: &str) -> Option<RunIdentity> {
+    let text = std::fs::read_to_string(identity_path(common, label)).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
 /// A Pareto point.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ParetoPoint {
@@ -82,14 +110,32 @@ pub struct TuneResult {
     pub hypervolume: Vec<f64>,
     /// Closed loops simulated.
     pub evaluations: usize,
-    /// Runs stopped early by the f1 limit.
+    /// Runs stopped early by the f1 limit (in this invocation; a resumed run counts its part).
     pub early_stops: usize,
-    /// Runs that failed (left the workspace, ...).
+    /// Runs that failed, left the workspace etc. (in this invocation).
     pub failures: usize,
-    /// Communication steps simulated in all.
+    /// Communication steps simulated (in this invocation).
     pub steps: usize,
     /// Whether the run was cancelled (Ctrl-C) before the last generation.
     pub cancelled: bool,
+    /// How the min-f1, min-f2 and compromise gains behave in a full run.
+    #[serde(default)]
+    pub responses: Vec<ResponseSummary>,
+}
+
+/// What a control engineer checks first in a response.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ResponseSummary {
+    /// "min_f1", "min_f2" or "compromise".
+    pub name: String,
+    /// Largest |q_ref - q| over the joints and the run (rad).
+    pub max_abs_error: f64,
+    /// Lowest platform z of the run (m); the trajectory stays between -0.7019 and -0.6519.
+    pub z_min: f64,
+    /// Largest |tau| (N m).
+    pub max_abs_torque: f64,
+    /// Gains on a bound of the search box ("Kp upper", ...).
+    pub gains_on_bound: Vec<String>,
 }
 
 struct TuneProblem<'a> {
@@ -126,7 +172,17 @@ impl optim::problem::Problem for TuneProblem<'_> {
                 vec![v, 0.0],
             );
         }
-        optim::problem::Evaluation::constrained(vec![f1, f2], vec![f1 - LIMITS[0], f2 - LIMITS[1]])
+        // A run stopped early has passed f1 = 10 only just; add the share it did not simulate
+        // (times the limit) so that a run that fails the constraint sooner ranks worse.
+        let unsimulated = if o.stopped_early {
+            LIMITS[0] * (1.0 - o.fraction)
+        } else {
+            0.0
+        };
+        optim::problem::Evaluation::constrained(
+            vec![f1, f2],
+            vec![f1 - LIMITS[0] + unsimulated, f2 - LIMITS[1]],
+        )
     }
 }
 
@@ -161,6 +217,48 @@ pub fn run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResul
     };
     let checkpoint = checkpoint_path(common, &cfg.label);
     std::fs::create_dir_all(&common.out_dir).map_err(|err| Error::io(&common.out_dir, err))?;
+    let identity = RunIdentity {
+        alpha: cfg.alpha,
+        ku: cfg.ku,
+        pop: cfg.pop,
+        seed: cfg.seed,
+        early_stop_f1: e.early_stop_f1,
+        system: toml::to_string(e.system().config()).unwrap_or_default(),
+    };
+    if cfg.resume {
+        let saved = saved_identity(common, &cfg.label).ok_or_else(|| {
+            Error::config(
+                "tune --resume",
+                format!(
+                    "no {} beside the checkpoint",
+                    identity_path(common, &cfg.label).display()
+                ),
+            )
+        })?;
+        let differs = |what: &str| {
+            Error::config(
+                "tune --resume",
+                format!("the interrupted run had another {what}; resume with the same settings"),
+            )
+        };
+        if saved.alpha != identity.alpha || saved.ku != identity.ku {
+            return Err(differs(&format!(
+                "alpha/Ku ({}, {})",
+                saved.alpha, saved.ku
+            )));
+        }
+        if saved.pop != identity.pop || saved.seed != identity.seed {
+            return Err(differs("population or seed"));
+        }
+        if saved.early_stop_f1 != identity.early_stop_f1 {
+            return Err(differs("early-stop setting"));
+        }
+        if saved.system != identity.system {
+            return Err(differs("system (parameters, --set, --algorithm)"));
+        }
+    } else {
+        output::write_json(&identity_path(common, &cfg.label), &identity)?;
+    }
     let mut nsga = optim::nsga2::Nsga2::new(&problem, config)
         .map_err(|err| Error::config("tune", err.to_string()))?
         .with_checkpoint(&checkpoint)
@@ -179,6 +277,13 @@ pub fn run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResul
     .map_err(|err| Error::config("tune", err.to_string()))?;
     bar.finish_and_clear();
     let cancelled = result.termination == optim::nsga2::Termination::Cancelled;
+    if cancelled && result.state.generation == 0 {
+        // Nothing to report, and the files of an earlier run stay as they are.
+        return Err(Error::config(
+            "tune",
+            "cancelled (Ctrl-C) before the first generation",
+        ));
+    }
     let mut pareto: Vec<ParetoPoint> = result
         .front
         .iter()
@@ -208,13 +313,22 @@ pub fn run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResul
         steps: load(&c.steps) - before.2,
         cancelled,
         pareto,
+        responses: Vec::new(),
     };
-    write_files(e, &h, &out, common)?;
+    let mut out = out;
+    write_files(e, &h, &mut out, common)?;
     if cancelled {
+        let how = if cfg.label == "it2" {
+            format!(
+                "continue it with `master tune --resume` (checkpoint {})",
+                checkpoint.display()
+            )
+        } else {
+            "run `master baseline` again (it starts afresh)".to_string()
+        };
         eprintln!(
-            "master: tuning interrupted after generation {}; continue it with --resume (checkpoint {})",
-            result.state.generation,
-            checkpoint.display()
+            "master: tuning ({}) interrupted after generation {}; {how}",
+            cfg.label, result.state.generation
         );
     }
     Ok(out)
@@ -240,13 +354,51 @@ pub fn compromise_of(pareto: &[ParetoPoint]) -> Option<ParetoPoint> {
     })
 }
 
+fn on_bounds(x: [f64; 4]) -> Vec<String> {
+    let names = ["Kp", "Kd", "Ki", "Ka"];
+    let mut out = Vec::new();
+    for i in 0..4 {
+        let span = BOUNDS.1[i] - BOUNDS.0[i];
+        if x[i] <= BOUNDS.0[i] + 1e-3 * span {
+            out.push(format!("{} lower", names[i]));
+        } else if x[i] >= BOUNDS.1[i] - 1e-3 * span {
+            out.push(format!("{} upper", names[i]));
+        }
+    }
+    out
+}
+
+fn summarize(name: &str, x: [f64; 4], run: &crate::cosim::RunResult) -> ResponseSummary {
+    let col = |n: &str| run.column(n).unwrap_or_default();
+    let mut max_abs_error = 0.0f64;
+    let mut max_abs_torque = 0.0f64;
+    for i in 1..=3 {
+        let q = col(&format!("q_{i}"));
+        let r = col(&format!("q_ref_{i}"));
+        for (a, b) in r.iter().zip(&q) {
+            max_abs_error = max_abs_error.max((a - b).abs());
+        }
+        for t in col(&format!("tau_{i}")) {
+            max_abs_torque = max_abs_torque.max(t.abs());
+        }
+    }
+    let z_min = col("z").into_iter().fold(f64::INFINITY, f64::min);
+    ResponseSummary {
+        name: name.to_string(),
+        max_abs_error,
+        z_min,
+        max_abs_torque,
+        gains_on_bound: on_bounds(x),
+    }
+}
+
 fn write_files(
     e: &Evaluator,
     h: &ControllerHandles,
-    r: &TuneResult,
+    r: &mut TuneResult,
     common: &Common,
 ) -> Result<()> {
-    let label = &r.config.label;
+    let label = r.config.label.clone();
     let cols: Vec<String> = ["Kp", "Kd", "Ki", "Ka", "f1", "f2"]
         .iter()
         .map(|s| s.to_string())
@@ -257,7 +409,6 @@ fn write_files(
         .flat_map(|p| [p.kp, p.kd, p.ki, p.ka, p.f1, p.f2])
         .collect();
     output::write_csv(&common.path(&format!("{label}_pareto.csv")), &cols, &data)?;
-    output::write_json(&common.path(&format!("{label}_summary.json")), r)?;
     let gens: Vec<f64> = (1..=r.hypervolume.len()).map(|g| g as f64).collect();
     let hv_cols = vec!["generation".to_string(), "hypervolume".to_string()];
     let hv: Vec<f64> = gens
@@ -314,6 +465,7 @@ fn write_files(
     ] {
         let Some(p) = point else { continue };
         let run = e.simulate(&h.fuzzy(r.config.alpha, r.config.ku, p.x()))?;
+        r.responses.push(summarize(name, p.x(), &run));
         let csv = common.path(&format!("{label}_response_{name}.csv"));
         write_response(&csv, &run)?;
         super::report::response_figures(
@@ -323,5 +475,6 @@ fn write_files(
             &run,
         )?;
     }
+    output::write_json(&common.path(&format!("{label}_summary.json")), r)?;
     Ok(())
 }
