@@ -4,7 +4,7 @@ use crate::logger::{Category, Logger};
 use crate::model::{Fmi2Model, ModelError};
 use crate::state::State;
 use crate::types::Fmi2Status;
-use crate::vars::{Causality, ScalarType, TypeKind, VarSpec, Variability};
+use crate::vars::{Causality, TypeKind, VarSpec, Variability};
 
 /// The interface an instance was created for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -207,15 +207,5 @@ impl<M: Fmi2Model> Instance<M> {
     /// The number of continuous states.
     pub fn n_states(&self) -> usize {
         M::INFO.number_of_continuous_states
-    }
-}
-
-/// Whether a start value of the table is representable by the model getters (used by the
-/// testing helpers).
-pub fn start_as_f64(spec: &VarSpec) -> Option<f64> {
-    match spec.ty {
-        ScalarType::Real(s) => s,
-        ScalarType::Integer(s) => s.map(f64::from),
-        ScalarType::Boolean(s) => s.map(|b| if b { 1.0 } else { 0.0 }),
     }
 }

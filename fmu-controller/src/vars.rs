@@ -51,12 +51,6 @@ const fn fixed(
         .description(description)
 }
 
-/// The inputs, in table order.
-pub const INPUT_NAMES: [&str; 12] = [
-    "q_ref_1", "q_ref_2", "q_ref_3", "qd_ref_1", "qd_ref_2", "qd_ref_3", "q_1", "q_2", "q_3",
-    "qd_1", "qd_2", "qd_3",
-];
-
 variables! {
     /// Value references of the controller FMU.
     pub enum Vr {

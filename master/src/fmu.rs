@@ -129,13 +129,6 @@ impl FmuArchive {
         })
     }
 
-    /// All variable names (for messages and tests).
-    pub fn variable_names(&self) -> Vec<&str> {
-        let mut v: Vec<&str> = self.vars.keys().map(String::as_str).collect();
-        v.sort_unstable();
-        v
-    }
-
     /// A new Co-Simulation instance (one per worker thread; `reset` it between runs).
     pub fn instantiate(&self) -> Result<Slave> {
         logcapture::install();
@@ -195,11 +188,6 @@ impl Slave {
                 messages: logcapture::take(&self.instance_name),
             }),
         }
-    }
-
-    /// The FMU's name in the system.
-    pub fn fmu(&self) -> &str {
-        &self.fmu
     }
 
     /// fmi2SetupExperiment (no tolerance, no stop time).
