@@ -223,45 +223,24 @@ impl System {
             }
             parameters.push(list);
         }
-        let geometry_from = match config
-            .reference
-            .as_ref()
-            .and_then(|r| r.geometry_from.as_deref())
-        {
-            None => None,
-            Some(name) => {
-                let fi = index_of(name).ok_or_else(|| {
-                    bad(format!(
-                        "[reference] geometry_from: no FMU named \"{name}\""
-                    ))
-                })?;
-                let mut vrs = [0u32; 4];
-                for (slot, g) in vrs.iter_mut().zip(GEOMETRY) {
-                    *slot = fmus[fi].var(g)?.vr;
-                }
-                Some((fi, vrs))
-            }
-        };
-        let initial_state_of = match config
-            .reference
-            .as_ref()
-            .and_then(|r| r.initial_state_of.as_deref())
-        {
-            None => None,
-            Some(name) => {
-                let fi = index_of(name).ok_or_else(|| {
-                    bad(format!(
-                        "[reference] initial_state_of: no FMU named \"{name}\""
-                    ))
-                })?;
-                let mut vrs = [0u32; 3];
-                for (i, slot) in vrs.iter_mut().enumerate() {
-                    *slot = fmus[fi].var(&format!("q0_{}", i + 1))?.vr;
-                }
-                uses_reference = true;
-                Some((fi, vrs))
-            }
-        };
+        let reference = config.reference.as_ref();
+        let geometry_from = reference_fmu(
+            &fmus,
+            &index_of,
+            &origin,
+            "geometry_from",
+            reference.and_then(|r| r.geometry_from.as_deref()),
+            GEOMETRY,
+        )?;
+        let initial_state_of = reference_fmu(
+            &fmus,
+            &index_of,
+            &origin,
+            "initial_state_of",
+            reference.and_then(|r| r.initial_state_of.as_deref()),
+            ["q0_1", "q0_2", "q0_3"],
+        )?;
+        uses_reference |= initial_state_of.is_some();
         let sampled: Vec<bool> = config.fmu.iter().map(|f| f.sampled).collect();
         let mut record_at_tk = Vec::new();
         let mut record_sampled = vec![Vec::new(); fmus.len()];
@@ -320,6 +299,29 @@ impl System {
             .ok_or_else(|| Error::config("parameter", format!("no FMU named \"{f}\"")))?;
         resolve_parameter(&self.fmus, fi, v)
     }
+}
+
+/// The FMU named by the `[reference]` key `key` and the value references of `vars` in it.
+fn reference_fmu<const N: usize>(
+    fmus: &[Arc<FmuArchive>],
+    index_of: &dyn Fn(&str) -> Option<usize>,
+    origin: &str,
+    key: &str,
+    name: Option<&str>,
+    vars: [&str; N],
+) -> Result<Option<(usize, [u32; N])>> {
+    let Some(name) = name else { return Ok(None) };
+    let fi = index_of(name).ok_or_else(|| {
+        Error::config(
+            origin,
+            format!("[reference] {key}: no FMU named \"{name}\""),
+        )
+    })?;
+    let mut vrs = [0u32; N];
+    for (slot, v) in vrs.iter_mut().zip(vars) {
+        *slot = fmus[fi].var(v)?.vr;
+    }
+    Ok(Some((fi, vrs)))
 }
 
 fn resolve_parameter(fmus: &[Arc<FmuArchive>], fi: usize, name: &str) -> Result<ParamHandle> {
