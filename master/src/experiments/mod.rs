@@ -131,10 +131,8 @@ pub fn write_response(path: &Path, run: &crate::cosim::RunResult) -> Result<()> 
     let mut columns = vec!["time".to_string()];
     let mut series: Vec<Vec<f64>> = vec![t.clone()];
     for i in 1..=3 {
-        let q = col(&format!("q_{i}"));
-        let r = col(&format!("q_ref_{i}"));
         columns.push(format!("e_{i}"));
-        series.push(r.iter().zip(&q).map(|(a, b)| a - b).collect());
+        series.push(run.joint_error(i).unwrap_or_default());
     }
     for name in ["tau", "q", "q_ref"] {
         for i in 1..=3 {

@@ -55,12 +55,10 @@ pub fn response_figures(
         ..Default::default()
     };
     for i in 1..=3 {
-        let q = col(&format!("q_{i}"));
-        let r = col(&format!("q_ref_{i}"));
         errors.series.push(Series::line(
             format!("joint {i}"),
             t.clone(),
-            r.iter().zip(&q).map(|(a, b)| a - b).collect(),
+            run.joint_error(i).unwrap_or_default(),
         ));
         torques.series.push(Series::line(
             format!("joint {i}"),

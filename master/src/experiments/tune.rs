@@ -370,18 +370,13 @@ fn on_bounds(x: [f64; 4]) -> Vec<String> {
 
 fn summarize(name: &str, x: [f64; 4], run: &crate::cosim::RunResult) -> ResponseSummary {
     let col = |n: &str| run.column(n).unwrap_or_default();
-    let mut max_abs_error = 0.0f64;
-    let mut max_abs_torque = 0.0f64;
-    for i in 1..=3 {
-        let q = col(&format!("q_{i}"));
-        let r = col(&format!("q_ref_{i}"));
-        for (a, b) in r.iter().zip(&q) {
-            max_abs_error = max_abs_error.max((a - b).abs());
-        }
-        for t in col(&format!("tau_{i}")) {
-            max_abs_torque = max_abs_torque.max(t.abs());
-        }
-    }
+    let max_abs_error = crate::objectives::ObjectiveColumns::find(&run.columns)
+        .map_or(f64::NAN, |c| {
+            crate::objectives::max_error_after(run, &c, f64::NEG_INFINITY)
+        });
+    let max_abs_torque = (1..=3)
+        .flat_map(|i| col(&format!("tau_{i}")))
+        .fold(0.0f64, |m, t| m.max(t.abs()));
     let z_min = col("z").into_iter().fold(f64::INFINITY, f64::min);
     ResponseSummary {
         name: name.to_string(),
