@@ -181,11 +181,7 @@ fn an_fmu_error_mid_run_stops_with_its_message_and_keeps_the_partial_result() {
 fn the_command_line_marks_a_failed_run_incomplete_and_writes_whole_files() {
     let dir = common::scratch("errors-cli");
     let out = dir.join("run.csv");
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_master"))
-        .args(["simulate", "--set", "controller.Ku=0", "--fmu-dir"])
-        .arg(common::fmu_dir())
-        .arg("--out")
-        .arg(&out)
+    let status = common::master_command(&["simulate", "--set", "controller.Ku=0"], &out)
         .output()
         .unwrap();
     assert!(!status.status.success());
@@ -207,13 +203,12 @@ fn the_command_line_marks_a_failed_run_incomplete_and_writes_whole_files() {
         .collect();
     assert!(leftovers.is_empty());
     // Unknown parameter names on the command line are named.
-    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_master"))
-        .args(["simulate", "--set", "controller.Kq=3", "--fmu-dir"])
-        .arg(common::fmu_dir())
-        .arg("--out")
-        .arg(dir.join("bad.csv"))
-        .output()
-        .unwrap();
+    let bad = common::master_command(
+        &["simulate", "--set", "controller.Kq=3"],
+        &dir.join("bad.csv"),
+    )
+    .output()
+    .unwrap();
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("no variable named \"Kq\""));
 }

@@ -7,12 +7,7 @@ use std::path::Path;
 use std::process::Command;
 
 fn master(args: &[&str], out: &Path) -> String {
-    let output = Command::new(env!("CARGO_BIN_EXE_master"))
-        .args(args)
-        .arg("--fmu-dir")
-        .arg(common::fmu_dir())
-        .arg("--out")
-        .arg(out)
+    let output = common::master_command(args, out)
         .arg("--quiet")
         .output()
         .unwrap();
@@ -218,12 +213,7 @@ fn ctrl_c_leaves_a_resumable_checkpoint() {
     let full = common::scratch("exp-ctrlc-full");
     master(&args, &full);
     let out = common::scratch("exp-ctrlc");
-    let child = Command::new(env!("CARGO_BIN_EXE_master"))
-        .args(args)
-        .arg("--fmu-dir")
-        .arg(common::fmu_dir())
-        .arg("--out")
-        .arg(&out)
+    let child = common::master_command(&args, &out)
         .arg("--quiet")
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
@@ -277,24 +267,22 @@ fn resume_refuses_other_settings_and_keeps_alpha_and_ku() {
         ],
         &out,
     );
-    let refused = Command::new(env!("CARGO_BIN_EXE_master"))
-        .args([
+    let refused = common::master_command(
+        &[
             "tune", "--pop", "10", "--gen", "3", "--ku", "44", "--resume", "--quiet",
-        ])
-        .arg("--fmu-dir")
-        .arg(common::fmu_dir())
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+        ],
+        &out,
+    )
+    .output()
+    .unwrap();
     assert!(!refused.status.success());
     let stderr = String::from_utf8_lossy(&refused.stderr);
     assert!(
         stderr.contains("the interrupted run had another alpha/Ku"),
         "{stderr}"
     );
-    let refused = Command::new(env!("CARGO_BIN_EXE_master"))
-        .args([
+    let refused = common::master_command(
+        &[
             "tune",
             "--pop",
             "10",
@@ -303,13 +291,11 @@ fn resume_refuses_other_settings_and_keeps_alpha_and_ku() {
             "--resume",
             "--no-early-stop",
             "--quiet",
-        ])
-        .arg("--fmu-dir")
-        .arg(common::fmu_dir())
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+        ],
+        &out,
+    )
+    .output()
+    .unwrap();
     assert!(String::from_utf8_lossy(&refused.stderr).contains("early-stop setting"));
     // Without --alpha/--ku the resumed run takes them from the interrupted one.
     master(&["tune", "--pop", "10", "--gen", "3", "--resume"], &out);

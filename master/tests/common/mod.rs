@@ -1,7 +1,8 @@
 //! Shared by the master's integration tests: the packed FMUs of this workspace.
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 use std::sync::OnceLock;
 
 /// The directory with freshly built and packed FMUs (FMU_DIR if set, else target/fmu, packed
@@ -25,4 +26,16 @@ pub fn scratch(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
+}
+
+/// The command `master ARGS --fmu-dir <the packed FMUs> --out OUT`, ready to run or spawn.
+pub fn master_command(args: &[&str], out: &Path) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_master"));
+    command
+        .args(args)
+        .arg("--fmu-dir")
+        .arg(fmu_dir())
+        .arg("--out")
+        .arg(out);
+    command
 }
