@@ -264,8 +264,13 @@ pub fn pack(fmu: &FmuCrate, out_dir: &Path) -> Result<PathBuf, PackError> {
     Ok(final_path)
 }
 
+/// Builds and packs the given FMUs into `out_dir`.
+pub fn build_and_pack(fmus: &[FmuCrate], out_dir: &Path) -> Result<Vec<PathBuf>, PackError> {
+    build(fmus)?;
+    fmus.iter().map(|f| pack(f, out_dir)).collect()
+}
+
 /// Builds and packs every FMU of the workspace into `out_dir`.
 pub fn build_and_pack_all(out_dir: &Path) -> Result<Vec<PathBuf>, PackError> {
-    build(FMUS)?;
-    FMUS.iter().map(|f| pack(f, out_dir)).collect()
+    build_and_pack(FMUS, out_dir)
 }

@@ -45,11 +45,7 @@ fn main() -> ExitCode {
         eprintln!("fmu-pack: no FMU named {only:?}\n\n{}", usage());
         return ExitCode::FAILURE;
     }
-    let result = fmu_pack::build(&fmus).and_then(|()| {
-        fmus.iter()
-            .map(|f| fmu_pack::pack(f, &out_dir))
-            .collect::<Result<Vec<_>, _>>()
-    });
+    let result = fmu_pack::build_and_pack(&fmus, &out_dir);
     match result {
         Ok(paths) => {
             for p in paths {
