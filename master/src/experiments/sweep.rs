@@ -111,13 +111,17 @@ pub fn run(e: &Evaluator, cfg: &SweepConfig, common: &Common) -> Result<SweepRes
             if common.cancel.load(std::sync::atomic::Ordering::Relaxed) {
                 return Err(Error::config("sweep", "cancelled (Ctrl-C)"));
             }
+            // Every evaluation is kept, so that the best one is not simulated again.
+            let seen = std::cell::RefCell::new(Vec::<(f64, super::Outcome)>::new());
             let objective = |ku: f64| {
                 let o = e.evaluate(&h.fuzzy(alpha, ku, [1.0, 1.0, 0.0, 1.0]));
-                if o.complete {
+                let value = if o.complete {
                     o.objectives.rmse_sum()
                 } else {
                     f64::INFINITY
-                }
+                };
+                seen.borrow_mut().push((ku, o));
+                value
             };
             // The summed RMSE over Ku can have several local minima: scan a log grid first,
             // then refine with Brent between the best grid point's neighbours.
@@ -141,7 +145,18 @@ pub fn run(e: &Evaluator, cfg: &SweepConfig, common: &Common) -> Result<SweepRes
             } else {
                 None
             };
-            let best = e.evaluate(&h.fuzzy(alpha, r.x, [1.0, 1.0, 0.0, 1.0]));
+            let known = seen
+                .borrow()
+                .iter()
+                .find(|(ku, _)| ku.to_bits() == r.x.to_bits())
+                .map(|(_, o)| o.clone());
+            let best = match known {
+                Some(o) => o,
+                None => {
+                    r.evaluations += 1;
+                    e.evaluate(&h.fuzzy(alpha, r.x, [1.0, 1.0, 0.0, 1.0]))
+                }
+            };
             bar.inc(1);
             // An incomplete run (failed somewhere) is never a result.
             let rmse = if best.complete {
@@ -155,7 +170,7 @@ pub fn run(e: &Evaluator, cfg: &SweepConfig, common: &Common) -> Result<SweepRes
                 rmse,
                 rmse_sum: rmse.iter().sum(),
                 ku_on_bound: r.on_bound.map(|s| format!("{s:?}").to_lowercase()),
-                evaluations: r.evaluations + 1,
+                evaluations: r.evaluations,
             })
         })
         .collect();
