@@ -1,39 +1,46 @@
 #!/usr/bin/env bash
 # Set-up shared by scripts/test.sh and scripts/paper.sh, safe to run again:
-#  - libclang (Debian: libclang-dev), which the `fmi` crate's bindgen needs to build the master;
-#  - the Python virtualenv .venv with tests/requirements.txt (fmpy, pytest, numpy).
+#  - libclang (Debian: libclang-dev), which the `fmi` crate's bindgen needs to build the master,
+#    found the way bindgen looks for it (scripts/libclang.sh);
+#  - the Python virtualenv .venv with scripts/requirements-build.txt (cargo-zigbuild and zig, which
+#    fmu-pack builds the portable FMU libraries with) and tests/requirements.txt (fmpy, pytest, ...).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
-have_libclang() {
-    ls /usr/lib/llvm-*/lib/libclang*.so* /usr/lib/x86_64-linux-gnu/libclang*.so* >/dev/null 2>&1
-}
+# shellcheck source=scripts/libclang.sh
+source "$ROOT/scripts/libclang.sh"
 
 if ! command -v cargo >/dev/null 2>&1; then
     echo "setup: cargo not found: install the Rust toolchain (https://rustup.rs) first" >&2
     exit 1
 fi
 
-if ! have_libclang; then
+if ! find_libclang >/dev/null; then
+    how="apt-get install libclang-dev"
     if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
-        echo "setup: installing libclang-dev (needed by bindgen in the fmi crate)"
+        echo "setup: libclang not found where bindgen looks; installing libclang-dev"
         export DEBIAN_FRONTEND=noninteractive
         apt-get update -qq
         apt-get install -y -qq libclang-dev >/dev/null
+        if ! find_libclang >/dev/null; then
+            echo "setup: libclang still not found after '$how'; set LIBCLANG_PATH to the folder of libclang.so" >&2
+            exit 1
+        fi
     else
-        echo "setup: libclang is missing; install it as root: apt-get install libclang-dev" >&2
+        echo "setup: libclang (the C library bindgen loads, Debian package libclang-dev) is missing; install it as root: $how" >&2
         exit 1
     fi
 fi
+echo "setup: libclang: $(find_libclang)"
 
 VENV="$ROOT/.venv"
-REQ="$ROOT/tests/requirements.txt"
+REQS=("$ROOT/scripts/requirements-build.txt" "$ROOT/tests/requirements.txt")
 STAMP="$VENV/.requirements.sha256"
-want="$(sha256sum "$REQ" | cut -d' ' -f1)"
+want="$(cat "${REQS[@]}" | sha256sum | cut -d' ' -f1)"
 if [ ! -x "$VENV/bin/python" ] || [ "$(cat "$STAMP" 2>/dev/null)" != "$want" ]; then
-    echo "setup: creating the Python virtualenv $VENV from tests/requirements.txt"
+    echo "setup: creating the Python virtualenv $VENV from ${REQS[*]#"$ROOT/"}"
     python3 -m venv "$VENV"
     "$VENV/bin/python" -m pip install -q --upgrade pip
-    "$VENV/bin/python" -m pip install -q -r "$REQ"
+    "$VENV/bin/python" -m pip install -q -r "${REQS[0]}" -r "${REQS[1]}"
     echo "$want" > "$STAMP"
 fi

@@ -1,4 +1,5 @@
-//! Packs the project's FMUs: builds the cdylib crates in release and writes
+//! Packs the project's FMUs: builds the cdylib crates (portable: glibc 2.17, stripped, see
+//! [`FMU_TARGET`]) and writes
 //! `<modelIdentifier>.fmu` archives with the FMI 2.0 layout:
 //!
 //! ```text
@@ -8,7 +9,8 @@
 //! ```
 //!
 //! Archives are written to a temporary file and renamed into place, so a failed run never
-//! leaves a half-written .fmu behind.
+//! leaves a half-written .fmu behind. Beside them, `cross-check/` holds each FMU in the FMI
+//! cross-check layout with a reference run ([`cross_check`]).
 
 use std::fmt;
 use std::fs;
@@ -16,13 +18,19 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+pub mod cross_check;
+
+pub use cross_check::CrossCheck;
+
 /// One FMU of the workspace.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FmuCrate {
     /// The modelIdentifier (also the cdylib's lib name).
     pub model_identifier: &'static str,
     /// The Cargo package that builds it.
     pub package: &'static str,
+    /// Its FMI cross-check experiment ([`cross_check`]).
+    pub cross_check: CrossCheck,
 }
 
 /// The FMUs this workspace builds.
@@ -30,12 +38,59 @@ pub const FMUS: &[FmuCrate] = &[
     FmuCrate {
         model_identifier: "it2flc_controller",
         package: "fmu-controller",
+        cross_check: CrossCheck {
+            inputs: &[
+                "q_ref_1", "q_ref_2", "q_ref_3", "qd_ref_1", "qd_ref_2", "qd_ref_3", "q_1", "q_2",
+                "q_3", "qd_1", "qd_2", "qd_3",
+            ],
+            // The measured joints ramp through their references at constant rates (the errors
+            // go from +0.2, +0.1, +0.05 rad to their negatives): the controller's input range
+            // swept through saturation, the linear zone and the sign change, with integral
+            // action.
+            input_rows: &[
+                (0.0, &[0.3, 0.3, 0.3, 0.0, 0.0, 0.0, 0.1, 0.2, 0.25, 0.1, 0.05, 0.025]),
+                (4.0, &[0.3, 0.3, 0.3, 0.0, 0.0, 0.0, 0.5, 0.4, 0.35, 0.1, 0.05, 0.025]),
+            ],
+            recorded: &["tau_1", "tau_2", "tau_3", "U_1", "U_2", "U_3"],
+            output_interval: 0.01,
+            description: "The PID-type interval type-2 fuzzy controller (default gains, the \
+                          paper's min-f1 solution) on three joints whose angles ramp through \
+                          their references.",
+        },
     },
     FmuCrate {
         model_identifier: "delta_robot",
         package: "fmu-plant",
+        cross_check: CrossCheck {
+            inputs: &["tau_1", "tau_2", "tau_3"],
+            input_rows: &[(0.0, &[0.0, 0.0, 0.0]), (4.0, &[0.0, 0.0, 0.0])],
+            recorded: &["q_1", "q_2", "q_3", "qd_1", "qd_2", "qd_3", "x", "y", "z"],
+            output_interval: 0.01,
+            description: "The Delta robot without torque: from rest at the trajectory start it \
+                          falls under gravity onto its joint end stops and comes to rest there.",
+        },
+    },
+    FmuCrate {
+        model_identifier: "delta_trajectory",
+        package: "fmu-trajectory",
+        cross_check: CrossCheck {
+            inputs: &[],
+            input_rows: &[],
+            recorded: &[
+                "q_ref_1", "q_ref_2", "q_ref_3", "qd_ref_1", "qd_ref_2", "qd_ref_3", "x_ref",
+                "y_ref", "z_ref",
+            ],
+            output_interval: 0.01,
+            description: "The reference trajectory of the paper (a circle of 0.1 m radius with \
+                          a vertical oscillation) and its joint-space image.",
+        },
     },
 ];
+
+/// The cross-check folder under an FMU output folder (see [`cross_check`]).
+pub fn cross_check_dir(out_dir: &Path) -> PathBuf {
+    out_dir.join("cross-check")
+}
 
 /// What went wrong while packing.
 #[derive(Debug)]
@@ -48,6 +103,8 @@ pub enum PackError {
     Zip(PathBuf, String),
     /// The modelDescription.xml is not what this FMU should ship.
     ModelDescription(PathBuf, String),
+    /// The cross-check reference run of an FMU failed.
+    CrossCheck(String, String),
 }
 
 impl fmt::Display for PackError {
@@ -57,6 +114,9 @@ impl fmt::Display for PackError {
             PackError::Io(p, e) => write!(f, "{}: {e}", p.display()),
             PackError::Zip(p, e) => write!(f, "{}: cannot write the archive: {e}", p.display()),
             PackError::ModelDescription(p, e) => write!(f, "{}: {e}", p.display()),
+            PackError::CrossCheck(id, e) => {
+                write!(f, "{id}: the cross-check reference run failed: {e}")
+            }
         }
     }
 }
@@ -90,21 +150,82 @@ pub fn target_dir() -> PathBuf {
         .unwrap_or_else(|| workspace_root().join("target"))
 }
 
-/// Runs `cargo build --release` for the given FMU crates.
+/// The target the FMU libraries are built for: x86_64 Linux with glibc 2.17 symbols at most
+/// (the manylinux2014 level: CentOS 7, RHEL 7, Ubuntu 14.04 and every later host load them).
+/// cargo-zigbuild links against zig's glibc 2.17 stubs for this target name.
+pub const FMU_TARGET: &str = "x86_64-unknown-linux-gnu.2.17";
+
+/// The Cargo profile of the packed libraries (workspace Cargo.toml): release without debug
+/// info, symbols stripped.
+pub const FMU_PROFILE: &str = "fmu";
+
+/// The highest glibc symbol version a packed library may need (see [`FMU_TARGET`]).
+pub const MAX_GLIBC: (u32, u32) = (2, 17);
+
+/// Where the built library `lib<id>.so` of an FMU is.
+pub fn built_library(model_identifier: &str) -> PathBuf {
+    target_dir()
+        .join("x86_64-unknown-linux-gnu")
+        .join(FMU_PROFILE)
+        .join(format!("lib{model_identifier}.so"))
+}
+
+/// Finds `cargo-zigbuild`: `$CARGO_ZIGBUILD`, then `PATH`, then the project's virtualenv
+/// `.venv/bin` (where `scripts/setup.sh` installs it with zig, both from PyPI).
+fn find_zigbuild() -> Result<PathBuf, PackError> {
+    if let Some(p) = std::env::var_os("CARGO_ZIGBUILD") {
+        return Ok(PathBuf::from(p));
+    }
+    let on_path = std::env::var_os("PATH")
+        .map(|p| std::env::split_paths(&p).collect::<Vec<_>>())
+        .unwrap_or_default()
+        .into_iter()
+        .map(|d| d.join("cargo-zigbuild"));
+    let venv = workspace_root().join(".venv").join("bin").join("cargo-zigbuild");
+    on_path
+        .chain(std::iter::once(venv))
+        .find(|p| p.is_file())
+        .ok_or_else(|| {
+            PackError::Build(
+                "cargo-zigbuild not found (it builds the FMU libraries against glibc 2.17 so \
+                 that they load on older Linux hosts); run scripts/setup.sh, or `pip install \
+                 cargo-zigbuild ziglang` and put it on PATH"
+                    .into(),
+            )
+        })
+}
+
+/// Builds the given FMU crates with `cargo zigbuild --profile fmu --target` [`FMU_TARGET`].
 pub fn build(fmus: &[FmuCrate]) -> Result<(), PackError> {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let mut cmd = Command::new(cargo);
-    cmd.current_dir(workspace_root())
-        .args(["build", "--release"]);
+    let zigbuild = find_zigbuild()?;
+    let mut cmd = Command::new(&zigbuild);
+    // zig comes from the same place as cargo-zigbuild (`python -m ziglang` in the virtualenv):
+    // its folder goes first on PATH.
+    if let Some(dir) = zigbuild.parent() {
+        let mut paths = vec![dir.to_path_buf()];
+        if let Some(p) = std::env::var_os("PATH") {
+            paths.extend(std::env::split_paths(&p));
+        }
+        if let Ok(joined) = std::env::join_paths(paths) {
+            cmd.env("PATH", joined);
+        }
+    }
+    cmd.current_dir(workspace_root()).args([
+        "zigbuild",
+        "--profile",
+        FMU_PROFILE,
+        "--target",
+        FMU_TARGET,
+    ]);
     for f in fmus {
         cmd.args(["-p", f.package]);
     }
-    let status = cmd
-        .status()
-        .map_err(|e| PackError::Build(format!("cannot run cargo: {e}")))?;
+    let status = cmd.status().map_err(|e| {
+        PackError::Build(format!("cannot run {}: {e}", zigbuild.display()))
+    })?;
     if !status.success() {
         return Err(PackError::Build(format!(
-            "cargo build exited with {status}"
+            "cargo zigbuild exited with {status}"
         )));
     }
     Ok(())
@@ -114,25 +235,49 @@ fn read(path: &Path) -> Result<Vec<u8>, PackError> {
     fs::read(path).map_err(|e| PackError::Io(path.to_path_buf(), e))
 }
 
-/// Checks that the XML declares the given modelIdentifier for FMI 2.0; returns its GUID.
-fn check_model_description(path: &Path, xml: &str, id: &str) -> Result<String, PackError> {
+/// What the packer reads from a modelDescription.xml.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DescriptionSummary {
+    /// The GUID.
+    pub guid: String,
+    /// The DefaultExperiment.
+    pub experiment: cross_check::Experiment,
+    /// `"cs"` and/or `"me"`: the interfaces it declares (cross-check folder names).
+    pub interfaces: Vec<&'static str>,
+}
+
+/// Checks that the XML declares the given modelIdentifier for FMI 2.0 and a complete
+/// DefaultExperiment; returns its summary.
+fn check_model_description(
+    path: &Path,
+    xml: &str,
+    id: &str,
+) -> Result<DescriptionSummary, PackError> {
     use quick_xml::events::Event;
     let bad = |m: String| PackError::ModelDescription(path.to_path_buf(), m);
     let mut reader = quick_xml::Reader::from_str(xml);
     let mut guid = None;
     let mut identifiers = Vec::new();
+    let mut interfaces = Vec::new();
+    let (mut start, mut stop, mut step) = (None, None, None);
     loop {
         match reader.read_event() {
             Ok(Event::Start(e) | Event::Empty(e)) => {
                 let name = e.name();
+                let element: &str = name.as_ref();
+                match element {
+                    "CoSimulation" => interfaces.push("cs"),
+                    "ModelExchange" => interfaces.push("me"),
+                    _ => {}
+                }
                 for a in e.attributes().flatten() {
-                    let value = a
-                        .normalized_value(quick_xml::XmlVersion::Explicit1_0)
-                        .map(|v| v.into_owned())
-                        .unwrap_or_default();
-                    let key: &str = a.key.as_ref();
-                    let element: &str = name.as_ref();
-                    match (element, key) {
+                    let (key, value) = attribute(a);
+                    let number = || {
+                        value
+                            .parse::<f64>()
+                            .map_err(|_| bad(format!("DefaultExperiment {key}=\"{value}\"")))
+                    };
+                    match (element, key.as_str()) {
                         ("fmiModelDescription", "fmiVersion") if value != "2.0" => {
                             return Err(bad(format!("fmiVersion is {value}, not 2.0")));
                         }
@@ -140,6 +285,9 @@ fn check_model_description(path: &Path, xml: &str, id: &str) -> Result<String, P
                         ("CoSimulation" | "ModelExchange", "modelIdentifier") => {
                             identifiers.push(value)
                         }
+                        ("DefaultExperiment", "startTime") => start = Some(number()?),
+                        ("DefaultExperiment", "stopTime") => stop = Some(number()?),
+                        ("DefaultExperiment", "stepSize") => step = Some(number()?),
                         _ => {}
                     }
                 }
@@ -154,7 +302,21 @@ fn check_model_description(path: &Path, xml: &str, id: &str) -> Result<String, P
             "modelIdentifier(s) {identifiers:?} do not match the library name {id}"
         )));
     }
-    guid.ok_or_else(|| bad("no guid attribute".into()))
+    let (Some(start), Some(stop), Some(step)) = (start, stop, step) else {
+        return Err(bad(
+            "no complete DefaultExperiment (startTime, stopTime, stepSize)".into(),
+        ));
+    };
+    if !(start.is_finite() && stop > start && step > 0.0 && step <= stop - start) {
+        return Err(bad(format!(
+            "DefaultExperiment start {start}, stop {stop}, step {step} is not a valid experiment"
+        )));
+    }
+    Ok(DescriptionSummary {
+        guid: guid.ok_or_else(|| bad("no guid attribute".into()))?,
+        experiment: cross_check::Experiment { start, stop, step },
+        interfaces,
+    })
 }
 
 fn attribute(a: quick_xml::events::attributes::Attribute<'_>) -> (String, String) {
@@ -226,15 +388,15 @@ pub fn documentation_html(id: &str, xml: &str, readme: &str) -> String {
 }
 
 /// Writes `<out_dir>/<id>.fmu` from the built library, the committed XML and the README.
-pub fn pack(fmu: &FmuCrate, out_dir: &Path) -> Result<PathBuf, PackError> {
+pub fn pack(fmu: &FmuCrate, out_dir: &Path) -> Result<(PathBuf, DescriptionSummary), PackError> {
     let root = workspace_root();
     let id = fmu.model_identifier;
     let xml_path = root.join("modelDescription").join(format!("{id}.xml"));
     let xml_bytes = read(&xml_path)?;
     let xml = String::from_utf8(xml_bytes.clone())
         .map_err(|e| PackError::ModelDescription(xml_path.clone(), format!("not UTF-8: {e}")))?;
-    check_model_description(&xml_path, &xml, id)?;
-    let lib_path = target_dir().join("release").join(format!("lib{id}.so"));
+    let summary = check_model_description(&xml_path, &xml, id)?;
+    let lib_path = built_library(id);
     let lib = read(&lib_path)?;
     let readme_path = root.join(fmu.package).join("README.md");
     let readme = fs::read_to_string(&readme_path).unwrap_or_default();
@@ -261,13 +423,27 @@ pub fn pack(fmu: &FmuCrate, out_dir: &Path) -> Result<PathBuf, PackError> {
     }
     zip.finish().map_err(zip_err)?;
     fs::rename(&tmp_path, &final_path).map_err(|e| PackError::Io(final_path.clone(), e))?;
-    Ok(final_path)
+    Ok((final_path, summary))
 }
 
-/// Builds and packs the given FMUs into `out_dir`.
+/// Builds and packs the given FMUs into `out_dir`, and writes their cross-check folders under
+/// [`cross_check_dir`]`(out_dir)`. Returns the paths of the .fmu archives.
 pub fn build_and_pack(fmus: &[FmuCrate], out_dir: &Path) -> Result<Vec<PathBuf>, PackError> {
     build(fmus)?;
-    fmus.iter().map(|f| pack(f, out_dir)).collect()
+    let packed = fmus
+        .iter()
+        .map(|f| pack(f, out_dir))
+        .collect::<Result<Vec<_>, _>>()?;
+    for (fmu, (path, summary)) in fmus.iter().zip(&packed) {
+        cross_check::write(
+            fmu,
+            path,
+            summary.experiment,
+            &summary.interfaces,
+            &cross_check_dir(out_dir),
+        )?;
+    }
+    Ok(packed.into_iter().map(|(p, _)| p).collect())
 }
 
 /// Builds and packs every FMU of the workspace into `out_dir`.

@@ -187,6 +187,14 @@ fn fmu_dir(arg: &Option<PathBuf>) -> PathBuf {
     arg.clone().unwrap_or_else(fmu_pack::default_fmu_dir)
 }
 
+/// Builds and packs the project's FMUs into `dir`.
+fn pack_all(dir: &Path) -> Result<Vec<PathBuf>> {
+    fmu_pack::build_and_pack_all(dir).map_err(|e| master::Error::Fmu {
+        path: dir.to_path_buf(),
+        message: format!("packing the FMUs failed: {e}"),
+    })
+}
+
 /// The system of the arguments; for the embedded one, packs the FMUs first if missing.
 fn load_system(args: &SystemArgs) -> Result<SystemConfig> {
     let mut config = match &args.system {
@@ -199,7 +207,7 @@ fn load_system(args: &SystemArgs) -> Result<SystemConfig> {
                     "master: building and packing the FMUs into {}",
                     dir.display()
                 );
-                fmu_pack::build_and_pack_all(&dir)?;
+                pack_all(&dir)?;
             }
             config
         }
@@ -657,7 +665,7 @@ fn main() -> ExitCode {
             print!("{PAPER_SYSTEM}");
             Ok(true)
         }
-        Command::Pack { fmu_dir: dir } => fmu_pack::build_and_pack_all(&fmu_dir(dir))
+        Command::Pack { fmu_dir: dir } => pack_all(&fmu_dir(dir))
             .map(|paths| {
                 for p in paths {
                     println!("{}", p.display());

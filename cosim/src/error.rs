@@ -1,4 +1,4 @@
-//! The master's error type: every failure names the file, FMU, call or variable involved.
+//! The co-simulation error type: every failure names the file, FMU, call or variable involved.
 
 use std::path::PathBuf;
 
@@ -51,9 +51,6 @@ pub enum Error {
         /// Why.
         message: String,
     },
-    /// Packing the project's FMUs failed.
-    #[error(transparent)]
-    Pack(#[from] fmu_pack::PackError),
 }
 
 fn messages_suffix(messages: &[String]) -> String {

@@ -1,0 +1,12 @@
+//! # cosim: a generic FMI 2.0 co-simulation core
+//!
+//! It knows no model: it loads FMI 2.0 Co-Simulation FMUs with rust-fmi
+//! ([`fmu::FmuArchive`]), drives their instances with errors that name the FMU, the call and
+//! what the FMU logged ([`fmu::Slave`], [`logcapture`]), and writes result files atomically
+//! ([`output`]). The master's systems and experiments, and the packer's cross-check runs, are
+//! built on it.
+pub mod error;
+pub mod fmu;
+pub mod logcapture;
+pub mod output;
+pub use error::{Error, Result};
