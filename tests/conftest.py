@@ -32,6 +32,11 @@ def plant_fmu() -> pathlib.Path:
     return fmu_path("delta_robot")
 
 
+@pytest.fixture(scope="session")
+def trajectory_fmu() -> pathlib.Path:
+    return fmu_path("delta_trajectory")
+
+
 class Slave:
     """A thin helper over fmpy's FMU2Slave that addresses variables by name."""
 

@@ -7,14 +7,17 @@ from fmpy.validation import validate_fmu
 
 from conftest import FMU_IDS, fmu_path
 
+#: The FMUs validated here: every shipped one, the reference FMU included.
+VALIDATED_IDS = FMU_IDS + [i for i in ("delta_trajectory",) if i not in FMU_IDS]
 
-@pytest.mark.parametrize("model_identifier", FMU_IDS)
+
+@pytest.mark.parametrize("model_identifier", VALIDATED_IDS)
 def test_fmpy_validation_finds_no_problem(model_identifier):
     path = fmu_path(model_identifier)
     assert validate_fmu(str(path)) == []
 
 
-@pytest.mark.parametrize("model_identifier", FMU_IDS)
+@pytest.mark.parametrize("model_identifier", VALIDATED_IDS)
 def test_archive_layout_and_capabilities(model_identifier):
     path = fmu_path(model_identifier)
     names = set(zipfile.ZipFile(path).namelist())

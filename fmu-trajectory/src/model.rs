@@ -1,0 +1,186 @@
+//! The reference model behind the FMI layer.
+//!
+//! - The outputs are the reference at the instance's time: the start time of
+//!   `fmi2SetupExperiment` in Initialization Mode and after it, `t + h` after
+//!   `fmi2DoStep(t, h)`. Each is computed once per time and geometry, exactly as the master's
+//!   built-in reference computes it ([`PaperTrajectory::joint_reference`] with the
+//!   [`Kinematics`] of the geometry), so the two agree bit for bit.
+//! - Leaving initialization checks the geometry (finite, positive, the start point reachable);
+//!   every reason names the parameter, else `fmi2Error`.
+//! - A later path point the geometry cannot reach (or reaches only at a singularity) is an
+//!   `fmi2Error` of `fmi2DoStep` naming the time and the point; the outputs keep the last
+//!   reachable sample, never NaN.
+
+use delta::{Kinematics, PaperTrajectory, ParamError, RobotParams};
+use fmi2_export::{Fmi2Model, ModelError, ModelInfo, ModelResult, VarSpec};
+use serde::{Deserialize, Serialize};
+
+use crate::vars::Vr;
+
+/// The outputs at one time, in value-reference order: `q_ref_1..3`, `qd_ref_1..3`,
+/// `x_ref, y_ref, z_ref`.
+pub type Sample = [f64; 9];
+
+/// The reference FMU's model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DeltaTrajectory {
+    /// The geometry (`R_base`, `r_platform`, `l_arm`, `l_rod`) the reference is inverted for;
+    /// the other robot parameters stay at their defaults and are not used.
+    params: RobotParams,
+    /// The time of the outputs (s).
+    time: f64,
+    /// The reference at `time` for `params`, once computed.
+    sample: Option<Sample>,
+}
+
+fn err(e: impl std::fmt::Display) -> ModelError {
+    ModelError::error(e.to_string())
+}
+
+/// The reference at `t` for the geometry of `params`: the master's computation, plus the
+/// desired platform position.
+pub fn reference(params: &RobotParams, t: f64) -> Result<Sample, String> {
+    let trajectory = PaperTrajectory::default();
+    let x = trajectory.position(t);
+    let r = trajectory
+        .joint_reference(&Kinematics::new(params), t)
+        .map_err(|e| {
+            format!(
+                "no joint reference at t = {t} s: the path point X = ({:?}, {:?}, {:?}) m cannot \
+                 be reached with R_base = {}, r_platform = {}, l_arm = {}, l_rod = {} m ({e})",
+                x.x, x.y, x.z, params.r_base, params.r_platform, params.l_arm, params.l_rod
+            )
+        })?;
+    let s = [r.q.x, r.q.y, r.q.z, r.qd.x, r.qd.y, r.qd.z, x.x, x.y, x.z];
+    if s.iter().all(|v| v.is_finite()) {
+        Ok(s)
+    } else {
+        Err(format!("the reference at t = {t} s is not finite: {s:?}"))
+    }
+}
+
+impl DeltaTrajectory {
+    /// The geometry the reference is inverted for.
+    pub fn params(&self) -> &RobotParams {
+        &self.params
+    }
+
+    /// The time of the outputs (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    fn sample(&mut self) -> ModelResult<Sample> {
+        match self.sample {
+            Some(s) => Ok(s),
+            None => {
+                let s = reference(&self.params, self.time).map_err(err)?;
+                self.sample = Some(s);
+                Ok(s)
+            }
+        }
+    }
+
+    /// Finite, positive lengths: the parameter checks of [`RobotParams::validate`]. Its
+    /// workspace check is at the nominal start point; the start point of this experiment is
+    /// checked by [`DeltaTrajectory::exit_initialization`] instead.
+    fn check_geometry(&self) -> ModelResult {
+        match self.params.validate() {
+            Ok(()) | Err(ParamError::NoWorkspace { .. }) => Ok(()),
+            Err(e) => Err(err(e)),
+        }
+    }
+}
+
+impl Fmi2Model for DeltaTrajectory {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "delta_trajectory",
+        model_identifier: "delta_trajectory",
+        description: "Reference of the Delta robot: the desired platform path (Lu & Liu 2016, \
+                      Eq. 16) and its joint reference, q_ref by closed-form inverse kinematics \
+                      (elbow out) and qd_ref = J^-1 Xdot, exact at every communication point",
+        author: "it2flc-delta project",
+        version: env!("CARGO_PKG_VERSION"),
+        co_simulation: true,
+        model_exchange: false,
+        number_of_continuous_states: 0,
+        can_handle_variable_communication_step_size: true,
+        default_experiment: (0.0, 4.0, 0.001),
+    };
+    const VARIABLES: &'static [VarSpec] = Vr::VARIABLES;
+
+    fn instantiate() -> Self {
+        DeltaTrajectory {
+            params: RobotParams::default(),
+            time: 0.0,
+            sample: None,
+        }
+    }
+
+    fn get_real(&mut self, r: u32) -> ModelResult<f64> {
+        let v = Vr::from_vr(r).ok_or_else(|| err(format!("unknown value reference {r}")))?;
+        match v {
+            Vr::RBase | Vr::RPlatform | Vr::LArm | Vr::LRod => self
+                .params
+                .get(v.spec().name)
+                .ok_or_else(|| err("unknown geometry parameter")),
+            _ => Ok(self.sample()?[v as usize]),
+        }
+    }
+
+    fn set_real(&mut self, r: u32, x: f64) -> ModelResult {
+        let v = Vr::from_vr(r).ok_or_else(|| err(format!("unknown value reference {r}")))?;
+        match v {
+            Vr::RBase | Vr::RPlatform | Vr::LArm | Vr::LRod => {
+                // Checked together when initialization ends: single values may pass through
+                // combinations that make no robot on the way.
+                self.params.set(v.spec().name, x).map_err(err)?;
+                self.sample = None;
+                Ok(())
+            }
+            _ => Err(err("the reference outputs are computed")),
+        }
+    }
+
+    fn enter_initialization(&mut self, start_time: f64) -> ModelResult {
+        self.time = start_time;
+        self.sample = None;
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self) -> ModelResult {
+        self.check_geometry()?;
+        self.sample().map(|_| ()).map_err(|e| {
+            err(format!(
+                "the geometry (R_base, r_platform, l_arm, l_rod) cannot follow the path from \
+                 its start: {e}"
+            ))
+        })
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> ModelResult {
+        let next = t + h;
+        let s =
+            reference(&self.params, next).map_err(|e| err(format!("step from t = {t} s: {e}")))?;
+        self.time = next;
+        self.sample = Some(s);
+        Ok(())
+    }
+
+    fn check_restored(&self) -> ModelResult {
+        self.check_geometry()?;
+        if !self.time.is_finite() {
+            return Err(err(format!("time {} is not finite", self.time)));
+        }
+        if let Some(s) = self.sample {
+            let want = reference(&self.params, self.time).map_err(err)?;
+            if s.map(f64::to_bits) != want.map(f64::to_bits) {
+                return Err(err(format!(
+                    "the saved outputs are not the reference at t = {} s",
+                    self.time
+                )));
+            }
+        }
+        Ok(())
+    }
+}
