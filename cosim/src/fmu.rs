@@ -190,10 +190,10 @@ impl Slave {
         }
     }
 
-    /// fmi2SetupExperiment (no tolerance, no stop time).
-    pub fn setup_experiment(&mut self, start_time: f64) -> Result<()> {
+    /// fmi2SetupExperiment without tolerance, with the run's stop time if it has one.
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Result<()> {
         self.time = start_time;
-        let r = self.instance.setup_experiment(None, start_time, None);
+        let r = self.instance.setup_experiment(None, start_time, stop_time);
         self.check("fmi2SetupExperiment", r)
     }
 

@@ -3,10 +3,13 @@
 //! It knows no model: it loads FMI 2.0 Co-Simulation FMUs with rust-fmi
 //! ([`fmu::FmuArchive`]), drives their instances with errors that name the FMU, the call and
 //! what the FMU logged ([`fmu::Slave`], [`logcapture`]), and writes result files atomically
-//! ([`output`]). The master's systems and experiments, and the packer's cross-check runs, are
-//! built on it.
+//! ([`output`]), reads system descriptions ([`system`]) and runs them with Gauss-Seidel or
+//! Jacobi stepping and recording ([`runner`]). The master's experiments and the packer's
+//! cross-check runs are built on it.
 pub mod error;
 pub mod fmu;
 pub mod logcapture;
 pub mod output;
+pub mod runner;
+pub mod system;
 pub use error::{Error, Result};

@@ -110,7 +110,7 @@ impl CrossCheck {
         let n = ((stop - start) / step).round() as usize;
         let every = (self.output_interval / step).round().max(1.0) as usize;
         let mut slave = archive.instantiate()?;
-        slave.setup_experiment(start)?;
+        slave.setup_experiment(start, Some(stop))?;
         slave.enter_initialization_mode()?;
         if !input_vrs.is_empty() {
             slave.set_real(&input_vrs, &self.input_at(start))?;

@@ -48,8 +48,18 @@ pub const FMUS: &[FmuCrate] = &[
             // swept through saturation, the linear zone and the sign change, with integral
             // action.
             input_rows: &[
-                (0.0, &[0.3, 0.3, 0.3, 0.0, 0.0, 0.0, 0.1, 0.2, 0.25, 0.1, 0.05, 0.025]),
-                (4.0, &[0.3, 0.3, 0.3, 0.0, 0.0, 0.0, 0.5, 0.4, 0.35, 0.1, 0.05, 0.025]),
+                (
+                    0.0,
+                    &[
+                        0.3, 0.3, 0.3, 0.0, 0.0, 0.0, 0.1, 0.2, 0.25, 0.1, 0.05, 0.025,
+                    ],
+                ),
+                (
+                    4.0,
+                    &[
+                        0.3, 0.3, 0.3, 0.0, 0.0, 0.0, 0.5, 0.4, 0.35, 0.1, 0.05, 0.025,
+                    ],
+                ),
             ],
             recorded: &["tau_1", "tau_2", "tau_3", "U_1", "U_2", "U_3"],
             output_interval: 0.01,
@@ -181,7 +191,10 @@ fn find_zigbuild() -> Result<PathBuf, PackError> {
         .unwrap_or_default()
         .into_iter()
         .map(|d| d.join("cargo-zigbuild"));
-    let venv = workspace_root().join(".venv").join("bin").join("cargo-zigbuild");
+    let venv = workspace_root()
+        .join(".venv")
+        .join("bin")
+        .join("cargo-zigbuild");
     on_path
         .chain(std::iter::once(venv))
         .find(|p| p.is_file())
@@ -220,9 +233,9 @@ pub fn build(fmus: &[FmuCrate]) -> Result<(), PackError> {
     for f in fmus {
         cmd.args(["-p", f.package]);
     }
-    let status = cmd.status().map_err(|e| {
-        PackError::Build(format!("cannot run {}: {e}", zigbuild.display()))
-    })?;
+    let status = cmd
+        .status()
+        .map_err(|e| PackError::Build(format!("cannot run {}: {e}", zigbuild.display())))?;
     if !status.success() {
         return Err(PackError::Build(format!(
             "cargo zigbuild exited with {status}"

@@ -5,9 +5,9 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use crate::cosim::{Runner, StepControl, System};
 use crate::direct::DirectLoop;
 use crate::error::{Error, Result};
+use cosim::runner::{Runner, StepControl, System};
 
 /// Medians of one benchmark run.
 #[derive(Clone, Copy, Debug, serde::Serialize)]

@@ -6,8 +6,8 @@
 use delta::{Plant, PlantState, RobotParams};
 use it2_fuzzy::controller::{ControllerInputs, ControllerParams, SampledController};
 
-use crate::cosim::RunResult;
 use crate::error::{Error, Result};
+use cosim::runner::RunResult;
 
 /// Columns of the paper's loop, after `time` (as in the embedded system).
 pub const COLUMNS: [&str; 18] = [
@@ -89,7 +89,7 @@ impl DirectLoop {
         let lib = |m: String| Error::config("direct loop", m);
         let mut controller =
             SampledController::new(self.controller).map_err(|e| lib(e.to_string()))?;
-        // At rest at q_ref(0), as the FMI loop's `initial_state_of`.
+        // At rest at q_ref(0), as the FMI loop's connection of q_ref_i to the plant's q0_i.
         let initial = match reference.first() {
             Some(r) if self.start_at_reference => PlantState::at_rest([r[0], r[1], r[2]]),
             _ => self.initial,
@@ -104,6 +104,7 @@ impl DirectLoop {
                 self.n_steps
             )));
         }
+        let mut held = it2_fuzzy::controller::ControllerOutputs::default();
         for (k, r) in reference.iter().enumerate() {
             let t = k as f64 * h;
             let s = plant.state;
@@ -113,9 +114,14 @@ impl DirectLoop {
                 q: s.q,
                 qd: s.qd,
             };
-            let out = controller
-                .sample(&inputs, h)
-                .map_err(|e| lib(e.to_string()))?;
+            // The run ends at t_N: the last row repeats the torque held over the last step
+            // (the FMI loop steps no FMU at t_N either).
+            if k < self.n_steps {
+                held = controller
+                    .sample(&inputs, h)
+                    .map_err(|e| lib(e.to_string()))?;
+            }
+            let out = held;
             let x = plant.platform_position().map_err(|e| lib(e.to_string()))?;
             data.push(t);
             data.extend_from_slice(&s.q);

@@ -1,10 +1,9 @@
 //! # master: an FMI 2.0 co-simulation master for the paper's closed loop and beyond
 pub mod bench;
-pub mod cosim;
 pub mod direct;
 pub mod experiments;
 pub mod objectives;
+pub mod paper_system;
 pub mod reference;
 pub mod report;
-pub mod system;
-pub use ::cosim::{Error, Result, error, fmu, logcapture, output};
+pub use cosim::{Error, Result, error, fmu, logcapture, output};

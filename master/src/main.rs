@@ -5,14 +5,15 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use clap::{Args, Parser, Subcommand};
-use master::cosim::{Runner, StepControl, System};
+use cosim::runner::{Runner, StepControl, System};
+use cosim::system::{Algorithm, Override, SystemConfig};
 use master::experiments::Common;
 use master::experiments::Evaluator;
 use master::experiments::baseline::{PidConfig, PidResult};
 use master::experiments::sweep::{SweepConfig, SweepResult};
 use master::experiments::tune::{TuneConfig, TuneResult};
 use master::objectives::{self, ObjectiveColumns};
-use master::system::{Algorithm, Override, PAPER_SYSTEM, SystemConfig};
+use master::paper_system::PAPER_SYSTEM;
 use master::{Error, Result, output};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -201,7 +202,7 @@ fn load_system(args: &SystemArgs) -> Result<SystemConfig> {
         Some(path) => SystemConfig::from_file(path)?,
         None => {
             let dir = fmu_dir(&args.fmu_dir);
-            let config = SystemConfig::paper(&dir);
+            let config = master::paper_system::paper(&dir);
             if config.fmu.iter().any(|f| !config.fmu_path(f).is_file()) {
                 eprintln!(
                     "master: building and packing the FMUs into {}",

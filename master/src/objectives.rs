@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::cosim::RunResult;
+use cosim::runner::RunResult;
 
 /// The column indices the objectives read (0 is time).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -4,13 +4,13 @@ mod common;
 
 use std::sync::Arc;
 
-use master::cosim::{ParamValue, Runner, StepControl, System};
+use cosim::runner::{ParamValue, Runner, StepControl, System};
+use cosim::system::SystemConfig;
 use master::direct::DirectLoop;
 use master::objectives::{self, ObjectiveColumns};
-use master::system::SystemConfig;
 
 fn paper_system() -> Arc<System> {
-    Arc::new(System::new(SystemConfig::paper(&common::fmu_dir())).unwrap())
+    Arc::new(System::new(master::paper_system::paper(&common::fmu_dir())).unwrap())
 }
 
 fn max_diff(a: &[f64], b: &[f64]) -> f64 {
@@ -134,7 +134,7 @@ fn an_observer_can_stop_a_run_early() {
 fn jacobi_applies_the_torque_one_step_later() {
     let system = paper_system();
     let mut config = system.config().clone();
-    config.algorithm = master::system::Algorithm::Jacobi;
+    config.algorithm = cosim::system::Algorithm::Jacobi;
     let jacobi = Arc::new(System::new(config).unwrap());
     let gs = Runner::new(system)
         .unwrap()

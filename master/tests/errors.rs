@@ -7,11 +7,11 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use master::cosim::{ParamValue, Runner, StepControl, System};
-use master::system::{Origin, SystemConfig};
+use cosim::runner::{ParamValue, Runner, StepControl, System};
+use cosim::system::{Origin, SystemConfig};
 
 fn paper_with(edit: impl FnOnce(&mut SystemConfig)) -> SystemConfig {
-    let mut c = SystemConfig::paper(&common::fmu_dir());
+    let mut c = master::paper_system::paper(&common::fmu_dir());
     edit(&mut c);
     c
 }
@@ -94,9 +94,9 @@ fn bad_connections_name_the_variable() {
         c.connection[0].to = "controller.q_ref_9".into()
     }));
     assert!(e.contains("has no variable named \"q_ref_9\""), "{e}");
-    let e = error_of(paper_with(|c| c.connection[12].to = "plant.m_arm".into()));
+    let e = error_of(paper_with(|c| c.connection[12].to = "plant.x".into()));
     assert!(
-        e.contains("\"plant.m_arm\" is a parameter variable, not an input"),
+        e.contains("\"plant.x\" is a output variable, not an input or a parameter"),
         "{e}"
     );
     let e = error_of(paper_with(|c| {
@@ -153,21 +153,22 @@ fn bad_connections_name_the_variable() {
 
 #[test]
 fn an_fmu_error_mid_run_stops_with_its_message_and_keeps_the_partial_result() {
-    let system = Arc::new(System::new(SystemConfig::paper(&common::fmu_dir())).unwrap());
-    let ku = system.parameter("controller.Ku").unwrap();
+    let system = Arc::new(System::new(master::paper_system::paper(&common::fmu_dir())).unwrap());
+    let l_rod = system.parameter("trajectory.l_rod").unwrap();
     let mut runner = Runner::new(Arc::clone(&system)).unwrap();
-    // Without torque the robot falls out of its workspace: the plant returns fmi2Error.
-    let run = runner.run(&[(ku, ParamValue::Real(0.0))], &mut |_, _| {
+    // Rods too short for the path: the trajectory FMU cannot invert a point after about 0.95 s
+    // and returns fmi2Error.
+    let run = runner.run(&[(l_rod, ParamValue::Real(0.38))], &mut |_, _| {
         StepControl::Continue
     });
     assert!(!run.complete);
     let e = run.error.as_ref().unwrap().to_string();
     assert!(
-        e.contains("FMU \"plant\": fmi2DoStep returned fmi2Error"),
+        e.contains("FMU \"trajectory\": fmi2DoStep returned fmi2Error"),
         "{e}"
     );
     assert!(
-        e.contains("workspace") || e.contains("singular"),
+        e.contains("cannot be reached"),
         "the FMU's message is shown: {e}"
     );
     assert!(run.n_rows() > 10 && run.n_rows() < 4001, "{}", run.n_rows());
@@ -181,7 +182,7 @@ fn an_fmu_error_mid_run_stops_with_its_message_and_keeps_the_partial_result() {
 fn the_command_line_marks_a_failed_run_incomplete_and_writes_whole_files() {
     let dir = common::scratch("errors-cli");
     let out = dir.join("run.csv");
-    let status = common::master_command(&["simulate", "--set", "controller.Ku=0"], &out)
+    let status = common::master_command(&["simulate", "--set", "trajectory.l_rod=0.38"], &out)
         .output()
         .unwrap();
     assert!(!status.status.success());
@@ -190,7 +191,7 @@ fn the_command_line_marks_a_failed_run_incomplete_and_writes_whole_files() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("run.csv.json")).unwrap()).unwrap();
     assert_eq!(summary["complete"], false);
-    assert!(summary["error"].as_str().unwrap().contains("plant"));
+    assert!(summary["error"].as_str().unwrap().contains("trajectory"));
     let csv = std::fs::read_to_string(&out).unwrap();
     let rows = csv.lines().count() - 1;
     assert_eq!(rows as u64, summary["rows"].as_u64().unwrap());

@@ -6,9 +6,9 @@ use std::cell::RefCell;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use crate::cosim::{ParamHandle, ParamValue, RunResult, Runner, StepControl, System};
 use crate::error::{Error, Result};
 use crate::objectives::{self, ItaeAccumulator, ObjectiveColumns, Objectives};
+use cosim::runner::{ParamHandle, ParamValue, RunResult, Runner, StepControl, System};
 
 /// One evaluation's outcome.
 #[derive(Clone, Debug, PartialEq)]

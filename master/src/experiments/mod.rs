@@ -16,9 +16,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-use crate::cosim::{ParamHandle, ParamValue};
 use crate::error::Result;
 use crate::output;
+use cosim::runner::{ParamHandle, ParamValue};
 
 pub use evaluator::{Evaluator, Outcome};
 
@@ -125,7 +125,7 @@ impl ControllerHandles {
 }
 
 /// Writes a response CSV (time, e_1..3, tau_1..3, q_1..3, q_ref_1..3) of a full run.
-pub fn write_response(path: &Path, run: &crate::cosim::RunResult) -> Result<()> {
+pub fn write_response(path: &Path, run: &cosim::runner::RunResult) -> Result<()> {
     let col = |n: &str| run.column(n).unwrap_or_default();
     let t = col("time");
     let mut columns = vec!["time".to_string()];

@@ -6,10 +6,10 @@ use super::Common;
 use super::baseline::PidResult;
 use super::sweep::SweepResult;
 use super::tune::{ParetoPoint, TuneResult};
-use crate::cosim::RunResult;
 use crate::error::Result;
 use crate::output;
 use crate::report::plot::{Plot, Series};
+use cosim::runner::RunResult;
 
 /// The rows of the paper's Table 1 that its text gives (Kp, Kd, Ki, Ka, f1, f2): solutions
 /// 1-5 and 196-200 of its 200-point Pareto set.

@@ -368,7 +368,7 @@ fn on_bounds(x: [f64; 4]) -> Vec<String> {
     out
 }
 
-fn summarize(name: &str, x: [f64; 4], run: &crate::cosim::RunResult) -> ResponseSummary {
+fn summarize(name: &str, x: [f64; 4], run: &cosim::runner::RunResult) -> ResponseSummary {
     let col = |n: &str| run.column(n).unwrap_or_default();
     let max_abs_error = crate::objectives::ObjectiveColumns::find(&run.columns)
         .map_or(f64::NAN, |c| {

@@ -1,6 +1,6 @@
-//! The system description (TOML): FMUs with parameter values, connections output -> input,
-//! the communication step, the stop time and the recorded variables. The paper's closed loop
-//! is embedded ([`PAPER_SYSTEM`]), so no file is needed for it.
+//! The system description (TOML): FMUs with parameter values, connections output -> input
+//! (or output -> parameter, applied in Initialization Mode), the communication step, the stop
+//! time and the recorded variables.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -9,11 +9,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 
-/// The embedded default: the paper's closed loop.
-pub const PAPER_SYSTEM: &str = include_str!("paper_system.toml");
-
 /// How FMUs are stepped.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Algorithm {
     /// One after the other in the order of the `[[fmu]]` list, each on the newest values.
@@ -21,6 +18,20 @@ pub enum Algorithm {
     GaussSeidel,
     /// All on the values of the previous communication point.
     Jacobi,
+}
+
+impl std::str::FromStr for Algorithm {
+    type Err = String;
+
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "gauss-seidel" => Ok(Algorithm::GaussSeidel),
+            "jacobi" => Ok(Algorithm::Jacobi),
+            _ => Err(format!(
+                "unknown algorithm \"{s}\" (gauss-seidel or jacobi)"
+            )),
+        }
+    }
 }
 
 /// One FMU of the system.
@@ -40,7 +51,9 @@ pub struct FmuConfig {
     pub parameters: BTreeMap<String, toml::Value>,
 }
 
-/// A connection `from = "fmu.output"` (or `reference.q_ref_i`) `to = "fmu.input"`.
+/// A connection `from = "fmu.output"` `to = "fmu.input"`, or `to = "fmu.parameter"`: a
+/// parameter destination is set from the source in Initialization Mode only (for example the
+/// robot's initial joint angles from the reference at the start time).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ConnectionConfig {
@@ -54,27 +67,11 @@ pub struct ConnectionConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RecordConfig {
-    /// `fmu.variable` or `reference.signal`.
+    /// `fmu.variable`.
     pub var: String,
     /// Column name in the result (default: `var`).
     #[serde(default)]
     pub column: Option<String>,
-}
-
-/// The built-in reference source.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ReferenceConfig {
-    /// Only `"paper"` (SPEC 3, Eq. 16) for now.
-    pub trajectory: String,
-    /// The FMU whose parameters R_base, r_platform, l_arm, l_rod give the geometry for the
-    /// inverse kinematics; `None` for the SPEC defaults.
-    #[serde(default)]
-    pub geometry_from: Option<String>,
-    /// The FMU whose parameters q0_1..3 are set to q_ref(t0) in Initialization Mode, so that
-    /// the robot starts at rest on the reference whatever its geometry (SPEC 3).
-    #[serde(default)]
-    pub initial_state_of: Option<String>,
 }
 
 /// A whole system.
@@ -91,9 +88,6 @@ pub struct SystemConfig {
     /// Master algorithm.
     #[serde(default)]
     pub algorithm: Algorithm,
-    /// The reference source, if connections use `reference.*`.
-    #[serde(default)]
-    pub reference: Option<ReferenceConfig>,
     /// FMUs, in Gauss-Seidel order.
     pub fmu: Vec<FmuConfig>,
     /// Connections.
@@ -172,18 +166,6 @@ impl SystemConfig {
         )
     }
 
-    /// The paper's closed loop, with FMUs looked up in `fmu_dir`.
-    pub fn paper(fmu_dir: &Path) -> Self {
-        Self::parse(
-            PAPER_SYSTEM,
-            Origin {
-                label: "embedded default system".into(),
-                base_dir: fmu_dir.to_path_buf(),
-            },
-        )
-        .unwrap_or_else(|e| unreachable!("the embedded system is valid: {e}"))
-    }
-
     fn check(&self) -> Result<()> {
         let bad = |m: String| Err(Error::config(&self.origin.label, m));
         if !(self.step.is_finite() && self.step > 0.0) {
@@ -202,7 +184,7 @@ impl SystemConfig {
             return bad("no [[fmu]] in the system".into());
         }
         for (i, f) in self.fmu.iter().enumerate() {
-            if f.name == "reference" || f.name.contains('.') || f.name.is_empty() {
+            if f.name == "master" || f.name.contains('.') || f.name.is_empty() {
                 return bad(format!(
                     "FMU name \"{}\" is reserved or contains a dot",
                     f.name
@@ -211,14 +193,6 @@ impl SystemConfig {
             if self.fmu[..i].iter().any(|g| g.name == f.name) {
                 return bad(format!("two FMUs are named \"{}\"", f.name));
             }
-        }
-        if let Some(r) = &self.reference
-            && r.trajectory != "paper"
-        {
-            return bad(format!(
-                "unknown reference trajectory \"{}\" (known: paper)",
-                r.trajectory
-            ));
         }
         Ok(())
     }

@@ -1,52 +1,38 @@
 //! The master algorithm: a [`System`] resolves a [`SystemConfig`] once (archives loaded, names
 //! turned into value references, connections type-checked); a [`Runner`] owns one instance of
 //! every FMU (one runner per worker thread) and runs the loop, resetting the instances between
-//! runs.
+//! runs. It knows no model: every value it moves is an FMU variable named in the system.
 //!
 //! One communication step `t_k -> t_k + h` (k = 0..N-1):
 //! - Gauss-Seidel: FMU by FMU in the system's order: set its inputs from the newest values
-//!   (outputs already read in this step, else at `t_k`; the reference at `t_k`), `fmi2DoStep`,
-//!   read its outputs. With the controller first this is the SPEC's normative order.
+//!   (outputs already read in this step, else at `t_k`), `fmi2DoStep`, read its outputs. An FMU
+//!   listed after the ones it feeds (the trajectory after the controller) passes on its values
+//!   at `t_k`.
 //! - Jacobi: every FMU's inputs from the values at `t_k`, then every FMU steps.
 //!
-//! Initialization: all FMUs enter Initialization Mode, then two exchange passes (read all
-//! outputs, set all inputs), then all exit it.
+//! Initialization: every FMU gets fmi2SetupExperiment with the run's start and stop time, its
+//! parameters, and enters Initialization Mode; then two exchange passes (read all outputs, set
+//! all inputs and the parameters that are connection destinations), then all exit it. At the
+//! end of a run that did not fail, every FMU gets fmi2Terminate.
 //!
-//! Recording: row k holds `t_k`, the reference at `t_k`, the outputs of ordinary FMUs at `t_k`
-//! (as read before their step k), and the outputs of *sampled* FMUs (zero-order hold) from
-//! their doStep(t_k, h), which hold over `[t_k, t_k + h)`. The last row (k = N) samples the
-//! sampled FMUs once more at `t_N`, so that every row shows the law at its own time; that
-//! sample never acts on another FMU.
+//! Recording: row k holds `t_k`, the outputs of ordinary FMUs at `t_k` (as read before their
+//! step k), and the outputs of *sampled* FMUs (zero-order hold) from their doStep(t_k, h),
+//! which hold over `[t_k, t_k + h)`. The run ends at `t_N`, so no sampled FMU steps there: the
+//! last row repeats the value a sampled FMU held over the last step.
 
 use std::sync::Arc;
-
-use delta::RobotParams;
 
 use crate::error::{Error, Result};
 use crate::fmu::{FmuArchive, Slave, VarInfo, VarType};
 use crate::system::{Algorithm, SystemConfig};
 
-/// A reference signal of the built-in trajectory source.
+/// Where a value comes from: output slot `slot` of FMU `fmu`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RefSignal {
-    /// `q_ref_i` (index 0..3).
-    Q(usize),
-    /// `qd_ref_i`.
-    Qd(usize),
-}
-
-/// Where a value comes from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Source {
-    /// Output slot `slot` of FMU `fmu`.
-    Fmu {
-        /// FMU index.
-        fmu: usize,
-        /// Index into that FMU's read list.
-        slot: usize,
-    },
-    /// The reference trajectory.
-    Reference(RefSignal),
+pub struct Source {
+    /// FMU index.
+    pub fmu: usize,
+    /// Index into that FMU's read list.
+    pub slot: usize,
 }
 
 /// A parameter value.
@@ -68,8 +54,6 @@ pub struct ParamHandle {
     ty: VarType,
 }
 
-const GEOMETRY: [&str; 4] = ["R_base", "r_platform", "l_arm", "l_rod"];
-
 /// A resolved system, shared by all runners (`Send + Sync`).
 pub struct System {
     config: SystemConfig,
@@ -77,15 +61,14 @@ pub struct System {
     sampled: Vec<bool>,
     parameters: Vec<Vec<(ParamHandle, ParamValue)>>,
     inputs: Vec<Vec<(u32, Source)>>,
+    /// Parameters set from connections in Initialization Mode: per FMU, (value reference, source).
+    initial_inputs: Vec<Vec<(u32, Source)>>,
     reads: Vec<Vec<u32>>,
     columns: Vec<String>,
     /// Recorded at `t_k` before any step: (column, source) of the reference and ordinary FMUs.
     record_at_tk: Vec<(usize, Source)>,
     /// Recorded after the doStep of each sampled FMU: (column, slot).
     record_sampled: Vec<Vec<(usize, usize)>>,
-    geometry_from: Option<(usize, [u32; 4])>,
-    initial_state_of: Option<(usize, [u32; 3])>,
-    uses_reference: bool,
 }
 
 impl std::fmt::Debug for System {
@@ -94,19 +77,6 @@ impl std::fmt::Debug for System {
             .field("fmus", &self.fmus)
             .field("columns", &self.columns)
             .finish()
-    }
-}
-
-fn parse_reference(name: &str) -> Option<RefSignal> {
-    let (kind, i) = name.rsplit_once('_')?;
-    let i: usize = i.parse().ok()?;
-    if !(1..=3).contains(&i) {
-        return None;
-    }
-    match kind {
-        "q_ref" => Some(RefSignal::Q(i - 1)),
-        "qd_ref" => Some(RefSignal::Qd(i - 1)),
-        _ => None,
     }
 }
 
@@ -129,28 +99,14 @@ impl System {
                 reads[fmu].len() - 1
             }
         };
-        // Resolves "fmu.var" (or "reference.signal") as a Real source.
-        let mut uses_reference = false;
-        let mut source = |text: &str,
-                          what: &str,
-                          slot_of: &mut dyn FnMut(usize, u32) -> usize|
+        // Resolves "fmu.var" as a Real source.
+        let source = |text: &str,
+                      what: &str,
+                      slot_of: &mut dyn FnMut(usize, u32) -> usize|
          -> Result<Source> {
             let (f, v) = text
                 .split_once('.')
                 .ok_or_else(|| bad(format!("{what} \"{text}\" is not of the form fmu.variable")))?;
-            if f == "reference" {
-                if config.reference.is_none() {
-                    return Err(bad(format!(
-                        "{what} \"{text}\" uses the reference, but the system has no [reference]"
-                    )));
-                }
-                uses_reference = true;
-                return parse_reference(v).map(Source::Reference).ok_or_else(|| {
-                    bad(format!(
-                        "{what} \"{text}\": the reference has q_ref_1..3 and qd_ref_1..3"
-                    ))
-                });
-            }
             let fi = index_of(f)
                 .ok_or_else(|| bad(format!("{what} \"{text}\": no FMU named \"{f}\"")))?;
             let info = fmus[fi].var(v)?;
@@ -160,23 +116,22 @@ impl System {
                     info.ty
                 )));
             }
-            Ok(Source::Fmu {
+            Ok(Source {
                 fmu: fi,
                 slot: slot_of(fi, info.vr),
             })
         };
         let mut inputs: Vec<Vec<(u32, Source)>> = vec![Vec::new(); fmus.len()];
+        let mut initial_inputs: Vec<Vec<(u32, Source)>> = vec![Vec::new(); fmus.len()];
         for c in &config.connection {
             let src = source(&c.from, "connection source", &mut slot_of)?;
-            if let Source::Fmu { fmu, .. } = src {
-                let name = c.from.split_once('.').map(|x| x.1).unwrap_or_default();
-                let info = fmus[fmu].var(name)?;
-                if info.causality != "output" {
-                    return Err(bad(format!(
-                        "connection source \"{}\" is a {} variable, not an output",
-                        c.from, info.causality
-                    )));
-                }
+            let name = c.from.split_once('.').map(|x| x.1).unwrap_or_default();
+            let info = fmus[src.fmu].var(name)?;
+            if info.causality != "output" {
+                return Err(bad(format!(
+                    "connection source \"{}\" is a {} variable, not an output",
+                    c.from, info.causality
+                )));
             }
             let (f, v) = c.to.split_once('.').ok_or_else(|| {
                 bad(format!(
@@ -191,9 +146,9 @@ impl System {
                 ))
             })?;
             let info: &VarInfo = fmus[fi].var(v)?;
-            if info.causality != "input" {
+            if !matches!(info.causality, "input" | "parameter") {
                 return Err(bad(format!(
-                    "connection destination \"{}\" is a {} variable, not an input",
+                    "connection destination \"{}\" is a {} variable, not an input or a parameter",
                     c.to, info.causality
                 )));
             }
@@ -203,10 +158,15 @@ impl System {
                     c.from, c.to, info.ty
                 )));
             }
-            if inputs[fi].iter().any(|(vr, _)| *vr == info.vr) {
-                return Err(bad(format!("input \"{}\" is connected twice", c.to)));
+            let list = if info.causality == "input" {
+                &mut inputs[fi]
+            } else {
+                &mut initial_inputs[fi]
+            };
+            if list.iter().any(|(vr, _)| *vr == info.vr) {
+                return Err(bad(format!("\"{}\" is connected twice", c.to)));
             }
-            inputs[fi].push((info.vr, src));
+            list.push((info.vr, src));
         }
         let mut columns = Vec::new();
         let mut record = Vec::new();
@@ -223,33 +183,14 @@ impl System {
             }
             parameters.push(list);
         }
-        let reference = config.reference.as_ref();
-        let geometry_from = reference_fmu(
-            &fmus,
-            &index_of,
-            &origin,
-            "geometry_from",
-            reference.and_then(|r| r.geometry_from.as_deref()),
-            GEOMETRY,
-        )?;
-        let initial_state_of = reference_fmu(
-            &fmus,
-            &index_of,
-            &origin,
-            "initial_state_of",
-            reference.and_then(|r| r.initial_state_of.as_deref()),
-            ["q0_1", "q0_2", "q0_3"],
-        )?;
-        uses_reference |= initial_state_of.is_some();
         let sampled: Vec<bool> = config.fmu.iter().map(|f| f.sampled).collect();
         let mut record_at_tk = Vec::new();
         let mut record_sampled = vec![Vec::new(); fmus.len()];
         for (j, src) in record.iter().enumerate() {
-            match *src {
-                Source::Fmu { fmu, slot } if sampled[fmu] => {
-                    record_sampled[fmu].push((j + 1, slot))
-                }
-                _ => record_at_tk.push((j + 1, *src)),
+            if sampled[src.fmu] {
+                record_sampled[src.fmu].push((j + 1, src.slot));
+            } else {
+                record_at_tk.push((j + 1, *src));
             }
         }
         Ok(System {
@@ -258,13 +199,11 @@ impl System {
             sampled,
             parameters,
             inputs,
+            initial_inputs,
             reads,
             columns,
             record_at_tk,
             record_sampled,
-            geometry_from,
-            initial_state_of,
-            uses_reference,
         })
     }
 
@@ -299,29 +238,6 @@ impl System {
             .ok_or_else(|| Error::config("parameter", format!("no FMU named \"{f}\"")))?;
         resolve_parameter(&self.fmus, fi, v)
     }
-}
-
-/// The FMU named by the `[reference]` key `key` and the value references of `vars` in it.
-fn reference_fmu<const N: usize>(
-    fmus: &[Arc<FmuArchive>],
-    index_of: &dyn Fn(&str) -> Option<usize>,
-    origin: &str,
-    key: &str,
-    name: Option<&str>,
-    vars: [&str; N],
-) -> Result<Option<(usize, [u32; N])>> {
-    let Some(name) = name else { return Ok(None) };
-    let fi = index_of(name).ok_or_else(|| {
-        Error::config(
-            origin,
-            format!("[reference] {key}: no FMU named \"{name}\""),
-        )
-    })?;
-    let mut vrs = [0u32; N];
-    for (slot, v) in vrs.iter_mut().zip(vars) {
-        *slot = fmus[fi].var(v)?.vr;
-    }
-    Ok(Some((fi, vrs)))
 }
 
 fn resolve_parameter(fmus: &[Arc<FmuArchive>], fi: usize, name: &str) -> Result<ParamHandle> {
@@ -424,7 +340,6 @@ pub struct Runner {
     in_vrs: Vec<Vec<u32>>,
     in_vals: Vec<Vec<f64>>,
     fresh: bool,
-    reference: Option<([f64; 4], Vec<[f64; 6]>)>,
 }
 
 impl Runner {
@@ -449,7 +364,6 @@ impl Runner {
             in_vrs,
             in_vals,
             fresh: true,
-            reference: None,
         })
     }
 
@@ -499,23 +413,13 @@ impl Runner {
         self.slaves[i].get_real(&sys.reads[i], &mut self.values[i])
     }
 
-    fn value(&self, src: Source, k: usize) -> f64 {
-        match src {
-            Source::Fmu { fmu, slot } => self.values[fmu][slot],
-            Source::Reference(sig) => {
-                let r = &self.reference.as_ref().map(|r| &r.1[k]);
-                match (r, sig) {
-                    (Some(r), RefSignal::Q(i)) => r[i],
-                    (Some(r), RefSignal::Qd(i)) => r[3 + i],
-                    (None, _) => 0.0,
-                }
-            }
-        }
+    fn value(&self, src: Source) -> f64 {
+        self.values[src.fmu][src.slot]
     }
 
-    fn set_inputs(&mut self, sys: &System, i: usize, k: usize) -> Result<()> {
+    fn set_inputs(&mut self, sys: &System, i: usize) -> Result<()> {
         for (j, (_, src)) in sys.inputs[i].iter().enumerate() {
-            self.in_vals[i][j] = self.value(*src, k);
+            self.in_vals[i][j] = self.value(*src);
         }
         if self.in_vrs[i].is_empty() {
             return Ok(());
@@ -523,33 +427,20 @@ impl Runner {
         self.slaves[i].set_real(&self.in_vrs[i], &self.in_vals[i])
     }
 
-    fn compute_reference(&mut self) -> Result<()> {
-        let sys = Arc::clone(&self.system);
-        if !sys.uses_reference {
+    fn set_initial_inputs(&mut self, sys: &System, i: usize) -> Result<()> {
+        if sys.initial_inputs[i].is_empty() {
             return Ok(());
         }
-        let mut p = RobotParams::default();
-        if let Some((fi, vrs)) = sys.geometry_from {
-            let mut g = [0.0; 4];
-            self.slaves[fi].get_real(&vrs, &mut g)?;
-            p.r_base = g[0];
-            p.r_platform = g[1];
-            p.l_arm = g[2];
-            p.l_rod = g[3];
-        }
-        let geometry = [p.r_base, p.r_platform, p.l_arm, p.l_rod];
-        if self.reference.as_ref().is_some_and(|(g, _)| *g == geometry) {
-            return Ok(());
-        }
-        let (t0, h, n) = (sys.config.start_time, sys.config.step, sys.config.n_steps());
-        let samples = crate::reference::samples(&p, t0, h, n)?;
-        self.reference = Some((geometry, samples));
-        Ok(())
+        let (vrs, vals): (Vec<u32>, Vec<f64>) = sys.initial_inputs[i]
+            .iter()
+            .map(|&(vr, src)| (vr, self.value(src)))
+            .unzip();
+        self.slaves[i].set_real(&vrs, &vals)
     }
 
-    fn record_at_tk(&self, sys: &System, row: &mut [f64], k: usize) {
+    fn record_at_tk(&self, sys: &System, row: &mut [f64]) {
         for &(col, src) in &sys.record_at_tk {
-            row[col] = self.value(src, k);
+            row[col] = self.value(src);
         }
     }
 
@@ -574,8 +465,9 @@ impl Runner {
         }
         self.fresh = false;
         let (t0, h, n) = (sys.config.start_time, sys.config.step, sys.config.n_steps());
+        let t_end = t0 + n as f64 * h;
         for i in 0..n_fmus {
-            self.slaves[i].setup_experiment(t0)?;
+            self.slaves[i].setup_experiment(t0, Some(t_end))?;
             for &(p, v) in &sys.parameters[i] {
                 self.set_parameter(p, v)?;
             }
@@ -586,20 +478,17 @@ impl Runner {
         for s in &mut self.slaves {
             s.enter_initialization_mode()?;
         }
-        self.compute_reference()?;
-        if let (Some((fi, vrs)), Some((_, r))) = (sys.initial_state_of, &self.reference) {
-            let q0 = [r[0][0], r[0][1], r[0][2]];
-            self.slaves[fi].set_real(&vrs, &q0)?;
-        }
         // Two exchange passes in Initialization Mode (gets after sets are allowed there), so
-        // that an FMU whose initial outputs depend on its inputs (the controller) passes them
-        // on before initialization ends, whatever the order of the FMUs.
+        // that an FMU whose initial outputs depend on its inputs or parameters (the controller,
+        // the plant's initial state from the reference) passes them on before initialization
+        // ends, whatever the order of the FMUs.
         for _ in 0..2 {
             for i in 0..n_fmus {
                 self.read(&sys, i)?;
             }
             for i in 0..n_fmus {
-                self.set_inputs(&sys, i, 0)?;
+                self.set_initial_inputs(&sys, i)?;
+                self.set_inputs(&sys, i)?;
             }
         }
         for s in &mut self.slaves {
@@ -613,19 +502,12 @@ impl Runner {
         for k in 0..=n {
             let t = t0 + k as f64 * h;
             row[0] = t;
-            self.record_at_tk(&sys, &mut row, k);
-            if k == n {
-                for i in (0..n_fmus).filter(|&i| sys.sampled[i]) {
-                    self.set_inputs(&sys, i, k)?;
-                    self.slaves[i].do_step(t, h)?;
-                    self.read(&sys, i)?;
-                    self.record_sampled(&sys, &mut row, i);
-                }
-            } else {
+            self.record_at_tk(&sys, &mut row);
+            if k < n {
                 match sys.config.algorithm {
                     Algorithm::GaussSeidel => {
                         for i in 0..n_fmus {
-                            self.set_inputs(&sys, i, k)?;
+                            self.set_inputs(&sys, i)?;
                             self.slaves[i].do_step(t, h)?;
                             self.read(&sys, i)?;
                             if sys.sampled[i] {
@@ -635,7 +517,7 @@ impl Runner {
                     }
                     Algorithm::Jacobi => {
                         for i in 0..n_fmus {
-                            self.set_inputs(&sys, i, k)?;
+                            self.set_inputs(&sys, i)?;
                         }
                         for i in 0..n_fmus {
                             self.slaves[i].do_step(t, h)?;
@@ -652,8 +534,11 @@ impl Runner {
             result.data.extend_from_slice(&row);
             if observer(k, &row) == StepControl::Stop {
                 result.stopped_by_observer = true;
-                return Ok(());
+                break;
             }
+        }
+        for s in &mut self.slaves {
+            s.terminate()?;
         }
         Ok(())
     }
