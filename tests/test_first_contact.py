@@ -6,6 +6,7 @@ import os
 import pathlib
 import shutil
 import subprocess
+import sys
 import zipfile
 
 import numpy as np
@@ -149,7 +150,7 @@ def test_cross_check_folders_pass_fmpys_vendor_validator_with_fmpys_results(tmp_
     assert problems == []
     assert fmu_count == len(RUNS) == simulated == result_count
     cli = subprocess.run(
-        [os.environ.get("PYTHON", shutil.which("python") or "python3"), "-m",
+        [sys.executable, "-m",
          "fmpy.cross_check.validate_vendor_repo", str(repo)],
         capture_output=True, text=True,
     )

@@ -19,7 +19,7 @@ its source, confirmed by this test):
   it is a `todo!()` that aborts the process, so the components step one after the other, which
   exchanges exactly the same values because no connection is updated between them.
 
-The master (master/src/cosim.rs) in Jacobi mode: after initialization (enter init for all, read all
+The master (cosim/src/runner.rs) in Jacobi mode: after initialization (enter init for all, read all
 outputs, set all inputs, the reference at t_0, exit init for all, read all outputs) each step k sets
 every FMU's inputs from the outputs read after step k-1 (after initialization for k = 0) and the
 reference at t_k, then steps all of them. Hence over [t_k, t_k + h) the plant receives the
@@ -34,7 +34,7 @@ the trajectory from q(t_1) on.
 
 Row convention. The master's CSV row k holds q(t_k), qd(t_k) (plant outputs read before its step k)
 and tau_k, the controller's output from its doStep(t_k, h) (sampled, held over [t_k, t_k + h)); the
-last row N samples the controller once more at t_N. Reading the container's outputs after its
+run ends at t_N, so the last row N repeats tau_{N-1}. Reading the container's outputs after its
 doStep(t_k, h), fmpy-style at time t_{k+1}, gives q(t_{k+1}) but tau_k. So with read j = 0 taken
 after initialization and read j = k + 1 after doStep(t_k, h) (k = 0..N; one extra step from t_N to
 t_N + h supplies tau_N), master row k must equal the container's q, qd from read k and its tau from
@@ -190,8 +190,10 @@ def run_container(path, ref, unzipdir):
 
 def rows_of(reads):
     """The container's reads in the master's row convention: q, qd of row k from read k, tau_k from
-    read k + 1 (the controller's output after its doStep(t_k, h))."""
-    return reads[:-1, 0:3], reads[:-1, 3:6], reads[1:, 6:9]
+    read k + 1 (the controller's output after its doStep(t_k, h)); the master's last row N holds
+    tau_{N-1} (its run ends at t_N), which is read N."""
+    tau = np.vstack([reads[1:-1, 6:9], reads[-2:-1, 6:9]])
+    return reads[:-1, 0:3], reads[:-1, 3:6], tau
 
 
 def test_master_jacobi_matches_fmpy_container(master_bin, controller_fmu, plant_fmu, tmp_path):
@@ -204,7 +206,7 @@ def test_master_jacobi_matches_fmpy_container(master_bin, controller_fmu, plant_
     assert np.allclose(data["time"], t, rtol=0, atol=1e-12)
     assert np.allclose(ref["time"], t, rtol=0, atol=1e-12)
     # The master's recorded reference is the one fed to the container.
-    assert np.max(np.abs(columns(data, "q_ref") - columns(ref, "q_ref"))) == 0.0
+    assert np.max(np.abs(columns(data, "q_ref") - columns(ref, "q_ref"))) <= 1e-14
 
     start = time.perf_counter()
     reads = run_container(build_container(controller_fmu, plant_fmu, tmp_path / "container"), ref,

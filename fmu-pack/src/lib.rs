@@ -73,11 +73,14 @@ pub const FMUS: &[FmuCrate] = &[
         package: "fmu-plant",
         cross_check: CrossCheck {
             inputs: &["tau_1", "tau_2", "tau_3"],
-            input_rows: &[(0.0, &[0.0, 0.0, 0.0]), (4.0, &[0.0, 0.0, 0.0])],
+            // Less than gravity needs: the robot falls, unevenly, so that x and y move too.
+            input_rows: &[(0.0, &[2.0, 0.0, -2.0]), (4.0, &[2.0, 0.0, -2.0])],
             recorded: &["q_1", "q_2", "q_3", "qd_1", "qd_2", "qd_3", "x", "y", "z"],
             output_interval: 0.01,
-            description: "The Delta robot without torque: from rest at the trajectory start it \
-                          falls under gravity onto its joint end stops and comes to rest there.",
+            description: "The Delta robot under small constant torques (2, 0, -2 N m, less than \
+                          gravity needs): from rest at the trajectory start it falls unevenly; \
+                          two arms come to rest on their end stops, the third settles where its \
+                          torque balances gravity.",
         },
     },
     FmuCrate {
