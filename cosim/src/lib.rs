@@ -11,5 +11,6 @@ pub mod fmu;
 pub mod logcapture;
 pub mod output;
 pub mod runner;
+pub mod ssp;
 pub mod system;
 pub use error::{Error, Result};

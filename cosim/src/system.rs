@@ -153,8 +153,18 @@ impl SystemConfig {
         Ok(config)
     }
 
-    /// Reads a system description file; FMU paths are relative to its directory.
+    /// Reads a system description file: an SSP 1.0 archive (`.ssp`) or system structure
+    /// description (`.ssd`) through [`crate::ssp::import`], else TOML, whose FMU paths are
+    /// relative to its directory. An SSP without a step size or stop time gives NaN there, which
+    /// [`SystemConfig::apply`] reports as missing unless `--set master.step=` (or
+    /// `master.stop_time=`) gives it.
     pub fn from_file(path: &Path) -> Result<Self> {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        if matches!(ext.as_deref(), Some("ssp" | "ssd")) {
+            return crate::ssp::import(path);
+        }
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
         let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Self::parse(
@@ -167,13 +177,37 @@ impl SystemConfig {
     }
 
     fn check(&self) -> Result<()> {
+        self.check_with(false)
+    }
+
+    /// The checks of [`SystemConfig::parse`], except that a step size or stop time that an
+    /// imported description does not give (NaN) is left for `--set` to give.
+    pub(crate) fn check_allowing_missing(&self) -> Result<()> {
+        self.check_with(true)
+    }
+
+    fn check_with(&self, allow_missing: bool) -> Result<()> {
         let bad = |m: String| Err(Error::config(&self.origin.label, m));
-        if !(self.step.is_finite() && self.step > 0.0) {
+        if self.step.is_nan() && !allow_missing {
+            return bad(
+                "no communication step size (the SSP's ssd:DefaultExperiment has no \
+                 osp:FixedStepAlgorithm baseStepSize annotation): give --set master.step=SECONDS"
+                    .into(),
+            );
+        }
+        if self.stop_time.is_nan() && !allow_missing {
+            return bad(
+                "no stop time (the SSP's ssd:DefaultExperiment has no stopTime): give \
+                 --set master.stop_time=SECONDS"
+                    .into(),
+            );
+        }
+        if !(self.step.is_nan() || self.step.is_finite() && self.step > 0.0) {
             return bad(format!("step = {} must be positive", self.step));
         }
         if !(self.start_time.is_finite()
-            && self.stop_time.is_finite()
-            && self.stop_time > self.start_time)
+            && (self.stop_time.is_nan()
+                || self.stop_time.is_finite() && self.stop_time > self.start_time))
         {
             return bad(format!(
                 "stop_time = {} must be after start_time = {}",

@@ -163,6 +163,16 @@ enum Command {
     },
     /// Print the embedded system description (the paper's closed loop) as TOML.
     System,
+    /// Write the system (the embedded closed loop, or --system) as an SSP 1.0 archive:
+    /// SystemStructure.ssd and the FMUs under resources/; a connection to a parameter is
+    /// written as the parameter's value at the start time (see cosim/README.md).
+    ExportSsp {
+        #[command(flatten)]
+        system: SystemArgs,
+        /// The .ssp to write.
+        #[arg(long, value_name = "FILE")]
+        out: PathBuf,
+    },
     /// Benchmark: the 4 s closed loop through FMI against direct library calls, interleaved in
     /// one run; prints medians, their ratio and closed loops per second on one core.
     Bench {
@@ -566,6 +576,7 @@ fn bench_tuning(args: &SystemArgs, candidates: usize) -> Result<bool> {
 
 fn bench(args: &SystemArgs, repeats: usize) -> Result<bool> {
     let config = load_system(args)?;
+    let system_size = config.fmu.len();
     let system = Arc::new(System::new(config)?);
     let b = master::bench::closed_loop(system, repeats.max(1))?;
     println!(
@@ -573,7 +584,8 @@ fn bench(args: &SystemArgs, repeats: usize) -> Result<bool> {
         b.repeats
     );
     println!(
-        "  through FMI (2 FMUs, rust-fmi import): median {:.3} ms",
+        "  through FMI ({} FMUs, rust-fmi import): median {:.3} ms",
+        system_size,
         b.fmi_median * 1e3
     );
     println!(
@@ -611,6 +623,24 @@ fn reference(out: &Path, step: f64, stop_time: f64) -> Result<()> {
     output::write_csv(out, &columns, &data)?;
     println!("wrote {} ({} rows)", out.display(), n + 1);
     Ok(())
+}
+
+/// `master export-ssp`: the system of the arguments as an SSP 1.0 archive.
+fn export_ssp(args: &SystemArgs, out: &Path) -> Result<bool> {
+    master::logcapture::install();
+    master::logcapture::set_echo(args.verbose);
+    let config = load_system(args)?;
+    let e = cosim::ssp::export(&config, out)?;
+    for (to, from, value) in &e.parameter_values {
+        println!("{to} = {value:?} (the value of {from} at the start time)");
+    }
+    println!(
+        "wrote {} ({} components, {} connections)",
+        e.path.display(),
+        e.components,
+        e.connections
+    );
+    Ok(true)
 }
 
 fn main() -> ExitCode {
@@ -666,6 +696,7 @@ fn main() -> ExitCode {
             print!("{PAPER_SYSTEM}");
             Ok(true)
         }
+        Command::ExportSsp { system, out } => export_ssp(system, out),
         Command::Pack { fmu_dir: dir } => pack_all(&fmu_dir(dir))
             .map(|paths| {
                 for p in paths {
