@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="delta_robot" guid="{2762e715-ec6a-5117-93a5-b7d92e559471}" description="Delta parallel robot: Codourey&apos;s lumped-mass rigid-body dynamics with viscous and Coulomb friction (Lu &amp; Liu 2016, Eq. 1-7); joint torques in, joint angles, rates and platform position out" author="it2flc-delta project" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="delta_robot" guid="{51816346-0603-5cc0-bb6e-de2b599a14c6}" description="Delta parallel robot: Codourey&apos;s lumped-mass rigid-body dynamics with viscous and Coulomb friction (Lu &amp; Liu 2016, Eq. 1-7); joint torques in, joint angles, rates and platform position out" author="it2flc-delta project" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="delta_robot" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="delta_robot" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false"/>
   <UnitDefinitions>
@@ -32,6 +32,9 @@
     </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
     </Unit>
     <Unit name="N.m.s/rad">
       <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
@@ -211,6 +214,22 @@
     <!-- index 41 -->
     <ScalarVariable name="h_max" valueReference="40" description="Co-Simulation: largest RK4 sub-step inside one communication step" causality="parameter" variability="fixed">
       <Real unit="s" start="0.001"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="q_min" valueReference="41" description="joint end stop: lower limit of every joint angle (-45 deg)" causality="parameter" variability="fixed">
+      <Real unit="rad" start="-0.7853981633974483"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="q_max" valueReference="42" description="joint end stop: upper limit of every joint angle (85 deg, arms hanging down)" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1.4835298641951802"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="k_stop" valueReference="43" description="joint end stop stiffness, acting only outside [q_min, q_max]" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="10000"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="d_stop" valueReference="44" description="joint end stop damping, acting only outside [q_min, q_max]" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="50"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

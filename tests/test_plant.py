@@ -60,9 +60,31 @@ def test_co_simulation_agrees_with_model_exchange_cvode(plant_fmu):
     assert max(np.ptp(cs[n]) for n in ["q_1", "q_2", "q_3"]) > 0.05
 
 
-def test_unpowered_robot_stops_with_an_error_not_nan(plant_fmu):
+Q_MAX = np.deg2rad(85.0)
+
+
+@pytest.mark.parametrize("fmi_type", [None, "ModelExchange"])
+def test_default_experiment_rests_on_the_end_stops(plant_fmu, fmi_type):
+    """simulate_fmu with no arguments (DefaultExperiment 0..4 s, step 1 ms; fmpy picks
+    Co-Simulation) and in Model Exchange (fmpy's CVode): the unpowered robot falls onto its end
+    stops at q_max and comes to rest there, with no error."""
+    kwargs = {} if fmi_type is None else {"fmi_type": fmi_type}
+    r = simulate_fmu(str(plant_fmu), **kwargs)
+    assert r["time"][0] == 0.0 and abs(r["time"][-1] - 4.0) < 1e-9
+    for name in r.dtype.names:
+        assert np.all(np.isfinite(r[name])), name
+    q = [r[f"q_{i}"][-1] for i in (1, 2, 3)]
+    qd = [r[f"qd_{i}"][-1] for i in (1, 2, 3)]
+    print(f"{fmi_type or 'default (CoSimulation)'} after 4 s: q = {np.rad2deg(q)} deg, qd = {qd} rad/s")
+    assert all(abs(v) < 1e-2 for v in qd), qd
+    assert all(abs(v - Q_MAX) < np.deg2rad(3.0) for v in q), q
+    # the fall went past the stop only a little (serial singularity at about 98 deg)
+    assert max(np.max(r[f"q_{i}"]) for i in (1, 2, 3)) < np.deg2rad(93.0)
+
+
+def test_without_end_stops_the_unpowered_robot_stops_with_an_error_not_nan(plant_fmu):
     s = Slave(plant_fmu)
-    s.init()
+    s.init(k_stop=0.0, d_stop=0.0)
     with pytest.raises(FMICallException):
         for k in range(20000):
             s.fmu.doStep(k * 1e-3, 1e-3)

@@ -10,6 +10,8 @@
 //! * [`dynamics`]: the Codourey lumped-mass model of the paper's Eq. 1-7,
 //!   `tau = A qdd + Tcc qd + Tg + Fv qd + Fc sgn(qd)`, inverse and forward dynamics, energies;
 //! * [`trajectory`]: the paper's desired trajectory (Eq. 16) and its joint reference;
+//! * [`stops`]: [`EndStops`], the joint end stops (one-sided spring-dampers outside
+//!   `[q_min, q_max]`) that catch the arms when no torque holds them;
 //! * [`plant`]: the fixed-step RK4 simulation core shared by the plant FMU and direct masters.
 //!
 //! Frames (SPEC 2): base centre at the origin, z up, gravity along -z; chains at
@@ -40,6 +42,7 @@ pub mod dynamics;
 pub mod kinematics;
 pub mod params;
 pub mod plant;
+pub mod stops;
 pub mod trajectory;
 
 pub use nalgebra;
@@ -48,4 +51,5 @@ pub use dynamics::{DynamicTerms, Dynamics, DynamicsError};
 pub use kinematics::{Configuration, Kinematics, KinematicsError, Target, Unreachability};
 pub use params::{ParamError, RobotParams, TRAJECTORY_START, UnknownParam};
 pub use plant::{DEFAULT_H_MAX, DEFAULT_Q0, Plant, PlantError, PlantState, sub_steps};
+pub use stops::EndStops;
 pub use trajectory::{JointReference, PaperTrajectory, PlatformReference};

@@ -143,6 +143,13 @@ pub enum ParamError {
         /// What the kinematics reported.
         source: KinematicsError,
     },
+    /// The joint end stops enclose no angle: `q_min >= q_max` (see [`crate::EndStops`]).
+    EmptyStopRange {
+        /// `q_min` (rad).
+        q_min: f64,
+        /// `q_max` (rad).
+        q_max: f64,
+    },
 }
 
 impl ParamError {
@@ -154,6 +161,7 @@ impl ParamError {
             | ParamError::Negative { name, .. }
             | ParamError::OutOfRange { name, .. } => name,
             ParamError::NoWorkspace { .. } => "R_base, r_platform, l_arm, l_rod",
+            ParamError::EmptyStopRange { .. } => "q_min, q_max",
         }
     }
 }
@@ -205,6 +213,11 @@ impl fmt::Display for ParamError {
                     Ok(())
                 }
             }
+            ParamError::EmptyStopRange { q_min, q_max } => write!(
+                f,
+                "parameters q_min = {q_min} rad and q_max = {q_max} rad: the joint end stops \
+                 need q_min < q_max"
+            ),
         }
     }
 }

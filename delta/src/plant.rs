@@ -2,8 +2,12 @@
 //!
 //! State `(q, qd)`; over one communication step `h` the joint torque `tau` is held constant and
 //! the state is integrated by `n = ceil(h / h_max - 1e-12)` equal classical RK4 sub-steps.
+//! The joint end stops ([`EndStops`]) add their torque to `tau` at every stage, so zero torque
+//! or any moderate bounded torque (tested up to +-100 N m) keeps the robot inside its
+//! workspace: without torque it falls onto the stops at `q_max` and comes to rest there.
 //! Every stage is checked: a state that leaves the workspace, reaches a singularity or turns
-//! non-finite makes [`Plant::do_step`] fail with an error naming it, and leaves the state
+//! non-finite (for example under a torque far beyond what the stops can hold, or with the stops
+//! switched off) makes [`Plant::do_step`] fail with an error naming it, and leaves the state
 //! unchanged.
 
 use core::fmt;
@@ -14,6 +18,7 @@ use serde::{Deserialize, Serialize};
 use crate::dynamics::{Dynamics, DynamicsError};
 use crate::kinematics::{Kinematics, KinematicsError};
 use crate::params::{ParamError, RobotParams};
+use crate::stops::EndStops;
 
 /// Default internal step bound `h_max` (s): one RK4 sub-step per 1 ms communication step.
 ///
@@ -148,15 +153,17 @@ fn dyn_err(q: &Vector3<f64>, e: DynamicsError) -> PlantError {
     }
 }
 
-/// The Delta robot plant: parameters, state and the internal step bound.
+/// The Delta robot plant: parameters, end stops, state and the internal step bound.
 ///
-/// The fields are public; after changing `params` call [`RobotParams::validate`] (the step
-/// functions do not re-validate, but still never produce NaN: a degenerate model fails with an
-/// error instead).
+/// The fields are public; after changing `params` or `stops` call [`RobotParams::validate`] and
+/// [`EndStops::validate`] (the step functions do not re-validate, but still never produce NaN:
+/// a degenerate model fails with an error instead).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Plant {
     /// Robot parameters.
     pub params: RobotParams,
+    /// Joint end stops.
+    pub stops: EndStops,
     /// Continuous state.
     pub state: PlantState,
     /// Internal RK4 step bound (s), the FMU parameter `h_max`.
@@ -164,10 +171,11 @@ pub struct Plant {
 }
 
 impl Default for Plant {
-    /// Default parameters, at rest at the trajectory start, [`DEFAULT_H_MAX`].
+    /// Default parameters and end stops, at rest at the trajectory start, [`DEFAULT_H_MAX`].
     fn default() -> Self {
         Self {
             params: RobotParams::default(),
+            stops: EndStops::default(),
             state: PlantState::default(),
             h_max: DEFAULT_H_MAX,
         }
@@ -191,12 +199,26 @@ pub fn sub_steps(h: f64, h_max: f64) -> Result<u64, PlantError> {
 }
 
 impl Plant {
-    /// A plant with validated parameters, `h_max` and initial state.
+    /// A plant with validated parameters, `h_max` and initial state, and the default end stops.
     pub fn new(params: RobotParams, state: PlantState, h_max: f64) -> Result<Self, PlantError> {
+        Self::with_stops(params, EndStops::default(), state, h_max)
+    }
+
+    /// A plant with validated parameters, end stops, `h_max` and initial state. The initial
+    /// state must be a regular configuration; it may lie outside `[q_min, q_max]` (the stops
+    /// then push it back).
+    pub fn with_stops(
+        params: RobotParams,
+        stops: EndStops,
+        state: PlantState,
+        h_max: f64,
+    ) -> Result<Self, PlantError> {
         params.validate()?;
+        stops.validate()?;
         sub_steps(h_max, h_max)?;
         let plant = Self {
             params,
+            stops,
             state,
             h_max,
         };
@@ -234,16 +256,18 @@ impl Plant {
             .map_err(|source| PlantError::Kinematics { q: state.q, source })
     }
 
-    /// Model Exchange derivatives `[qd, qdd]` at `state` with torque `tau` (N m).
+    /// Model Exchange derivatives `[qd, qdd]` at `state` with torque `tau` (N m), with
+    /// `qdd = A^-1 (tau + tau_stop - Tcc qd - Tg - friction)`.
     pub fn derivatives(&self, state: &PlantState, tau: [f64; 3]) -> Result<[f64; 6], PlantError> {
         let q = Vector3::from(state.q);
         let qd = Vector3::from(state.qd);
         if !q.iter().all(|v| v.is_finite()) {
             return Err(PlantError::NonFinite { what: "q" });
         }
+        let tau = Vector3::from(tau) + self.stops.torque(&q, &qd);
         let qdd = self
             .dynamics()
-            .forward_dynamics(&q, &qd, &Vector3::from(tau))
+            .forward_dynamics(&q, &qd, &tau)
             .map_err(|e| dyn_err(&q, e))?;
         Ok([qd.x, qd.y, qd.z, qdd.x, qdd.y, qdd.z])
     }
@@ -265,8 +289,8 @@ impl Plant {
     }
 
     /// Integrates `n` classical RK4 steps of `dt` from `state` with a torque law
-    /// `torque(q, qd)` evaluated at every stage (for [`Plant::do_step`] a constant), and returns
-    /// the checked final state. Pure: `self` is not modified.
+    /// `torque(q, qd)` evaluated at every stage (for [`Plant::do_step`] a constant), plus the
+    /// end-stop torque, and returns the checked final state. Pure: `self` is not modified.
     pub fn integrate<F>(
         &self,
         state: &PlantState,
@@ -278,9 +302,11 @@ impl Plant {
         F: Fn(&Vector3<f64>, &Vector3<f64>) -> Vector3<f64>,
     {
         let dynamics = self.dynamics();
+        let stops = self.stops;
         let f = |q: &Vector3<f64>, qd: &Vector3<f64>| {
+            let tau = torque(q, qd) + stops.torque(q, qd);
             dynamics
-                .forward_dynamics(q, qd, &torque(q, qd))
+                .forward_dynamics(q, qd, &tau)
                 .map_err(|e| dyn_err(q, e))
         };
         let half = 0.5 * dt;

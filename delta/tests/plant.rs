@@ -2,8 +2,8 @@
 
 use delta::nalgebra::Vector3;
 use delta::{
-    DEFAULT_H_MAX, Kinematics, PaperTrajectory, Plant, PlantError, PlantState, RobotParams,
-    sub_steps,
+    DEFAULT_H_MAX, EndStops, Kinematics, PaperTrajectory, Plant, PlantError, PlantState,
+    RobotParams, sub_steps,
 };
 
 /// 1 s of a gravity-compensating torque plus a 1 N m, 1 Hz sinusoid per joint (phases 0, 120,
@@ -161,10 +161,14 @@ fn derivatives_are_forward_dynamics() {
 
 #[test]
 fn leaving_the_workspace_is_an_error_and_keeps_the_state() {
-    let mut plant = Plant::default();
+    // Without end stops, large torques drive the arms down until they stretch out (serial
+    // singularity) or the spheres no longer meet; it must end in an error, never NaN. (With
+    // the stops, 200 N m only presses the arms into them: tests/stops.rs.)
+    let mut plant = Plant {
+        stops: EndStops::none(),
+        ..Plant::default()
+    };
     let before = plant.clone();
-    // large torques drive the arms down until they stretch out (serial singularity) or the
-    // spheres no longer meet; it must end in an error, never NaN.
     let mut err = None;
     for _ in 0..10_000 {
         let keep = plant.state;

@@ -8,17 +8,20 @@
 //!   `ceil(h / h_max)` RK4 sub-steps ([`delta::Plant::do_step`]).
 //! - Model Exchange: states `[q_1, q_2, q_3, qd_1, qd_2, qd_3]`, derivatives from the forward
 //!   dynamics at the current state and torque.
+//! - Joint end stops (`q_min`, `q_max`, `k_stop`, `d_stop`; [`delta::EndStops`]) act in both
+//!   interfaces: without torque, or with a moderate bounded torque (tested up to +-100 N m),
+//!   the robot stays in its workspace (unpowered it comes to rest on the stops at `q_max`).
 //! - A state that leaves the workspace or reaches a singularity is an `fmi2Error` of
 //!   `fmi2DoStep` whose message names it; outputs are never NaN, and a failed step leaves the
 //!   state as it was. In Model Exchange such a trial state of the importer's integrator
 //!   (`fmi2SetContinuousStates`, `fmi2GetDerivatives`) is `fmi2Discard`, so that the
 //!   integrator can shorten its step.
 
-use delta::{Plant, PlantState, RobotParams};
+use delta::{EndStops, Plant, PlantState, RobotParams};
 use fmi2_export::{Fmi2Model, ModelError, ModelInfo, ModelResult, VarSpec};
 use serde::{Deserialize, Serialize};
 
-use crate::vars::{FIRST_ROBOT_PARAM, Vr};
+use crate::vars::{FIRST_ROBOT_PARAM, FIRST_STOP_PARAM, Vr};
 
 /// The plant FMU's model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -58,6 +61,10 @@ impl DeltaRobot {
 
     fn robot_param_name(v: Vr) -> &'static str {
         RobotParams::NAMES[v as usize - FIRST_ROBOT_PARAM as usize]
+    }
+
+    fn stop_param_name(v: Vr) -> &'static str {
+        EndStops::NAMES[v as usize - FIRST_STOP_PARAM as usize]
     }
 }
 
@@ -105,6 +112,11 @@ impl Fmi2Model for DeltaRobot {
             Vr::Q01 | Vr::Q02 | Vr::Q03 => self.q0[v as usize - Vr::Q01 as usize],
             Vr::Qd01 | Vr::Qd02 | Vr::Qd03 => self.qd0[v as usize - Vr::Qd01 as usize],
             Vr::HMax => self.plant.h_max,
+            Vr::QMin | Vr::QMax | Vr::KStop | Vr::DStop => self
+                .plant
+                .stops
+                .get(Self::stop_param_name(v))
+                .ok_or_else(|| err("unknown end-stop parameter"))?,
             _ => self
                 .plant
                 .params
@@ -140,6 +152,11 @@ impl Fmi2Model for DeltaRobot {
             Vr::DerQ1 | Vr::DerQ2 | Vr::DerQ3 | Vr::DerQd1 | Vr::DerQd2 | Vr::DerQd3 => {
                 return Err(err("derivatives are computed"));
             }
+            Vr::QMin | Vr::QMax | Vr::KStop | Vr::DStop => {
+                // Checked together when initialization ends (q_min < q_max couples two values).
+                let name = Self::stop_param_name(v);
+                self.plant.stops.set(name, x).map_err(err)?;
+            }
             _ => {
                 // Robot parameters are checked together when initialization ends: single
                 // values may pass through combinations that make no robot on the way.
@@ -155,7 +172,8 @@ impl Fmi2Model for DeltaRobot {
             q: self.q0,
             qd: self.qd0,
         };
-        self.plant = Plant::new(self.plant.params, state, self.plant.h_max).map_err(|e| {
+        let p = &self.plant;
+        self.plant = Plant::with_stops(p.params, p.stops, state, p.h_max).map_err(|e| {
             err(format!(
                 "the parameters or the initial state (q0_i, qd0_i) make no valid robot: {e}"
             ))
@@ -206,6 +224,7 @@ impl Fmi2Model for DeltaRobot {
 
     fn check_restored(&self) -> ModelResult {
         self.plant.params.validate().map_err(err)?;
+        self.plant.stops.validate().map_err(err)?;
         if self.plant.h_max.is_nan()
             || self.plant.h_max <= 0.0
             || !self.tau.iter().all(|t| t.is_finite())

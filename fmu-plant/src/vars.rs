@@ -116,9 +116,20 @@ variables! {
         Qd02 => param("qd0_2", 0.0, "rad/s", "initial rate of joint 2"),
         Qd03 => param("qd0_3", 0.0, "rad/s", "initial rate of joint 3"),
         HMax => param("h_max", delta::DEFAULT_H_MAX, "s", "Co-Simulation: largest RK4 sub-step inside one communication step"),
+        QMin => param("q_min", STOPS.q_min, "rad", "joint end stop: lower limit of every joint angle (-45 deg)"),
+        QMax => param("q_max", STOPS.q_max, "rad", "joint end stop: upper limit of every joint angle (85 deg, arms hanging down)"),
+        KStop => param("k_stop", STOPS.k_stop, "N.m/rad", "joint end stop stiffness, acting only outside [q_min, q_max]"),
+        DStop => param("d_stop", STOPS.d_stop, "N.m.s/rad", "joint end stop damping, acting only outside [q_min, q_max]"),
     }
 }
+
+/// The default end stops (the start values of `q_min` .. `d_stop`).
+const STOPS: delta::EndStops = delta::EndStops::DEFAULT;
 
 /// The row of the first robot parameter (`R_base`); the 16 of the SPEC 2.2 table follow in
 /// [`delta::RobotParams::NAMES`] order.
 pub const FIRST_ROBOT_PARAM: Vr = Vr::RBase;
+
+/// The row of the first end-stop parameter (`q_min`); the four follow in
+/// [`delta::EndStops::NAMES`] order.
+pub const FIRST_STOP_PARAM: Vr = Vr::QMin;

@@ -2,7 +2,7 @@
 //! interfaces, and its refusals of bad input.
 
 use delta::nalgebra::Vector3;
-use delta::{Plant, PlantState};
+use delta::{EndStops, Plant, PlantState};
 use delta_robot::DeltaRobot;
 use delta_robot::vars::Vr;
 use fmi2_export::testing::InProcess;
@@ -153,8 +153,11 @@ fn bad_parameters_are_refused_at_initialization_naming_them() {
 #[test]
 fn leaving_the_workspace_is_an_error_never_nan() {
     let mut fmu = InProcess::<DeltaRobot>::instantiate(true, false).unwrap();
+    // With the end stops switched off and no torque the robot falls out of its workspace; it
+    // must stop with an error that says why.
+    let off = [Vr::KStop as u32, Vr::DStop as u32];
+    assert_eq!(fmu.set_real(&off, &[0.0, 0.0]), Fmi2Status::Ok);
     assert_eq!(fmu.initialize(), Fmi2Status::Ok);
-    // With no torque the robot falls; it must stop with an error that says why.
     let mut failed_at = None;
     for k in 0..20000 {
         let s = fmu.do_step(k as f64 * 1e-3, 1e-3);
@@ -193,4 +196,145 @@ fn serialized_state_resumes_exactly() {
         }
         assert_eq!(a.get_real(&STATE).unwrap(), b.get_real(&STATE).unwrap());
     }
+}
+
+/// Runs an initialized Co-Simulation instance for 4 s of 1 ms steps with zero torque and
+/// returns the states after every step.
+fn unpowered_run() -> Vec<f64> {
+    let mut fmu = InProcess::<DeltaRobot>::instantiate(true, false).unwrap();
+    assert_eq!(fmu.initialize(), Fmi2Status::Ok);
+    let mut out = Vec::with_capacity(4000 * 6);
+    for k in 0..4000 {
+        assert_eq!(
+            fmu.do_step(k as f64 * 1e-3, 1e-3),
+            Fmi2Status::Ok,
+            "step {k}: {}",
+            fmu.last_message()
+        );
+        out.extend(fmu.get_real(&STATE).unwrap());
+    }
+    out
+}
+
+#[test]
+fn unpowered_robot_rests_on_its_end_stops() {
+    let states = unpowered_run();
+    let last = &states[states.len() - 6..];
+    let stops = EndStops::default();
+    println!(
+        "CS after 4 s without torque: q = {:?}, qd = {:?}",
+        &last[..3],
+        &last[3..]
+    );
+    for i in 0..3 {
+        assert!(
+            (last[i] - stops.q_max).abs() < 3f64.to_radians(),
+            "{last:?}"
+        );
+        assert!(last[3 + i].abs() < 1e-2, "{last:?}");
+    }
+    assert!(states.iter().all(|v| v.is_finite()));
+    // The library called directly gives the same.
+    let mut direct = Plant::default();
+    for _ in 0..4000 {
+        direct.do_step([0.0; 3], 1e-3).unwrap();
+    }
+    assert_eq!(last, &direct.state.to_array()[..]);
+    // Model Exchange sees the stops too: at that rest state the accelerations vanish, and
+    // beyond q_max the derivatives carry the stop torque.
+    let mut me = InProcess::<DeltaRobot>::instantiate(false, false).unwrap();
+    assert_eq!(me.initialize(), Fmi2Status::Ok);
+    assert_eq!(me.enter_continuous_time_mode(), Fmi2Status::Ok);
+    assert_eq!(me.set_continuous_states(last), Fmi2Status::Ok);
+    let dx = me.get_derivatives(6).unwrap();
+    assert!(dx[3..].iter().all(|a| a.abs() < 1e-6), "{dx:?}");
+    let beyond = PlantState {
+        q: [stops.q_max + 0.05, 0.3, 0.3],
+        qd: [1.0, 0.0, 0.0],
+    };
+    assert_eq!(me.set_continuous_states(&beyond.to_array()), Fmi2Status::Ok);
+    let dx = me.get_derivatives(6).unwrap();
+    assert_eq!(
+        dx,
+        Plant::default()
+            .derivatives(&beyond, [0.0; 3])
+            .unwrap()
+            .to_vec()
+    );
+    let free = Plant {
+        stops: EndStops::none(),
+        ..Plant::default()
+    };
+    let without = free.derivatives(&beyond, [0.0; 3]).unwrap();
+    assert!(
+        dx[3] < without[3] - 1e3,
+        "the stop decelerates joint 1: {dx:?}"
+    );
+}
+
+#[test]
+fn two_instances_on_two_threads_equal_the_sequential_run() {
+    let sequential = unpowered_run();
+    let a = std::thread::spawn(unpowered_run);
+    let b = std::thread::spawn(unpowered_run);
+    let (a, b) = (a.join().unwrap(), b.join().unwrap());
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&a), bits(&sequential));
+    assert_eq!(bits(&b), bits(&sequential));
+}
+
+#[test]
+fn end_stop_parameters_are_read_written_and_checked_naming_them() {
+    let stops = [
+        Vr::QMin as u32,
+        Vr::QMax as u32,
+        Vr::KStop as u32,
+        Vr::DStop as u32,
+    ];
+    let mut fmu = InProcess::<DeltaRobot>::instantiate(true, false).unwrap();
+    let d = EndStops::default();
+    assert_eq!(fmu.setup_experiment(0.0), Fmi2Status::Ok);
+    assert_eq!(fmu.enter_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(
+        fmu.get_real(&stops).unwrap(),
+        vec![d.q_min, d.q_max, d.k_stop, d.d_stop]
+    );
+    assert_eq!(
+        fmu.set_real(&stops, &[-0.5, 1.2, 2e4, 80.0]),
+        Fmi2Status::Ok
+    );
+    assert_eq!(fmu.exit_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(fmu.get_real(&stops).unwrap(), vec![-0.5, 1.2, 2e4, 80.0]);
+    assert_eq!(fmu.get_real(&STATE).unwrap()[..3], [delta::DEFAULT_Q0; 3]);
+    let cases: &[(&[(Vr, f64)], &str)] = &[
+        (&[(Vr::KStop, -1.0)], "k_stop"),
+        (&[(Vr::DStop, -1.0)], "d_stop"),
+        (&[(Vr::QMin, 1.0), (Vr::QMax, 0.5)], "q_min < q_max"),
+    ];
+    for &(values, name) in cases {
+        let mut fmu = InProcess::<DeltaRobot>::instantiate(true, false).unwrap();
+        assert_eq!(fmu.setup_experiment(0.0), Fmi2Status::Ok);
+        for &(v, x) in values {
+            assert_eq!(fmu.set_real(&[v as u32], &[x]), Fmi2Status::Ok);
+        }
+        assert_eq!(fmu.enter_initialization_mode(), Fmi2Status::Ok);
+        assert_eq!(fmu.exit_initialization_mode(), Fmi2Status::Error, "{name}");
+        assert!(
+            fmu.last_message().contains(name),
+            "{name}: {}",
+            fmu.last_message()
+        );
+    }
+    // Non-finite values are refused when set, by name.
+    let mut fmu = InProcess::<DeltaRobot>::instantiate(true, false).unwrap();
+    assert_eq!(fmu.setup_experiment(0.0), Fmi2Status::Ok);
+    assert_eq!(
+        fmu.set_real(&[Vr::QMin as u32], &[f64::INFINITY]),
+        Fmi2Status::Error
+    );
+    assert!(
+        fmu.last_message().contains("q_min"),
+        "{}",
+        fmu.last_message()
+    );
 }

@@ -3,9 +3,9 @@
 
 use std::path::Path;
 
-use delta::RobotParams;
+use delta::{EndStops, RobotParams};
 use delta_robot::DeltaRobot;
-use delta_robot::vars::{FIRST_ROBOT_PARAM, Vr};
+use delta_robot::vars::{FIRST_ROBOT_PARAM, FIRST_STOP_PARAM, Vr};
 use fmi2_export::ScalarType;
 
 #[test]
@@ -31,5 +31,17 @@ fn robot_parameters_follow_the_spec_table() {
         assert_eq!(spec.name, *name);
         assert_eq!(spec.unit, Some(unit), "{name}");
         assert_eq!(spec.ty, ScalarType::Real(defaults.get(name)), "{name}");
+    }
+}
+
+#[test]
+fn end_stop_parameters_follow_the_delta_crate() {
+    let defaults = EndStops::default();
+    for (i, (name, unit)) in EndStops::NAMES.iter().zip(EndStops::UNITS).enumerate() {
+        let spec = Vr::VARIABLES[FIRST_STOP_PARAM as usize + i];
+        assert_eq!(spec.name, *name);
+        assert_eq!(spec.unit, Some(unit), "{name}");
+        assert_eq!(spec.ty, ScalarType::Real(defaults.get(name)), "{name}");
+        assert_eq!(spec.causality, fmi2_export::Causality::Parameter, "{name}");
     }
 }
