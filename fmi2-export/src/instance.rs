@@ -124,7 +124,7 @@ impl<M: Fmi2Model> Instance<M> {
 
     /// Back to the state after `fmi2Instantiate` (`fmi2Reset`); the logger settings stay.
     pub fn reset(&mut self) {
-        self.model = M::instantiate();
+        self.model.reset();
         self.state = State::Instantiated;
         self.poisoned = false;
         self.time = 0.0;

@@ -83,6 +83,12 @@ pub trait Fmi2Model: Sized + Clone + Send + Serialize + DeserializeOwned + 'stat
     /// A model with every variable at its start value.
     fn instantiate() -> Self;
 
+    /// Back to the start values (`fmi2Reset`). The default makes a new model; a model may keep
+    /// what does not change its behaviour, such as a cache of a pure function.
+    fn reset(&mut self) {
+        *self = Self::instantiate();
+    }
+
     /// Reads a Real variable.
     fn get_real(&mut self, vr: u32) -> ModelResult<f64>;
     /// Writes a Real variable.

@@ -7,9 +7,14 @@
 //!   [`Kinematics`] of the geometry), so the two agree bit for bit.
 //! - Leaving initialization checks the geometry (finite, positive, the start point reachable);
 //!   every reason names the parameter, else `fmi2Error`.
+//! - Computed samples are kept by time for the current geometry (at most [`MEMO_CAPACITY`]),
+//!   also across `fmi2Reset`: a tuning runs the same trajectory thousands of times on one
+//!   instance, and the reference is a pure function of the geometry and the time.
 //! - A later path point the geometry cannot reach (or reaches only at a singularity) is an
 //!   `fmi2Error` of `fmi2DoStep` naming the time and the point; the outputs keep the last
 //!   reachable sample, never NaN.
+
+use std::collections::HashMap;
 
 use delta::{Kinematics, PaperTrajectory, ParamError, RobotParams};
 use fmi2_export::{Fmi2Model, ModelError, ModelInfo, ModelResult, VarSpec};
@@ -21,6 +26,44 @@ use crate::vars::Vr;
 /// `x_ref, y_ref, z_ref`.
 pub type Sample = [f64; 9];
 
+/// Most samples the memo keeps (4,001 for the paper's 4 s at 1 ms); past it, samples are
+/// computed without being kept.
+pub const MEMO_CAPACITY: usize = 1 << 16;
+
+/// Samples already computed for one geometry, by the bits of their time. Not part of the
+/// model's state: two models that differ only in their memos are equal.
+#[derive(Clone, Debug, Default)]
+struct Memo {
+    geometry: [u64; 4],
+    samples: HashMap<u64, Sample>,
+}
+
+impl PartialEq for Memo {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl Memo {
+    /// The reference at `t` for `params`, from the memo or computed (and kept).
+    fn reference(&mut self, params: &RobotParams, t: f64) -> Result<Sample, String> {
+        let geometry =
+            [params.r_base, params.r_platform, params.l_arm, params.l_rod].map(f64::to_bits);
+        if geometry != self.geometry {
+            self.geometry = geometry;
+            self.samples.clear();
+        }
+        if let Some(s) = self.samples.get(&t.to_bits()) {
+            return Ok(*s);
+        }
+        let s = reference(params, t)?;
+        if self.samples.len() < MEMO_CAPACITY {
+            self.samples.insert(t.to_bits(), s);
+        }
+        Ok(s)
+    }
+}
+
 /// The reference FMU's model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DeltaTrajectory {
@@ -31,6 +74,8 @@ pub struct DeltaTrajectory {
     time: f64,
     /// The reference at `time` for `params`, once computed.
     sample: Option<Sample>,
+    #[serde(skip)]
+    memo: Memo,
 }
 
 fn err(e: impl std::fmt::Display) -> ModelError {
@@ -74,7 +119,7 @@ impl DeltaTrajectory {
         match self.sample {
             Some(s) => Ok(s),
             None => {
-                let s = reference(&self.params, self.time).map_err(err)?;
+                let s = self.memo.reference(&self.params, self.time).map_err(err)?;
                 self.sample = Some(s);
                 Ok(s)
             }
@@ -114,7 +159,14 @@ impl Fmi2Model for DeltaTrajectory {
             params: RobotParams::default(),
             time: 0.0,
             sample: None,
+            memo: Memo::default(),
         }
+    }
+
+    fn reset(&mut self) {
+        let memo = std::mem::take(&mut self.memo);
+        *self = Self::instantiate();
+        self.memo = memo;
     }
 
     fn get_real(&mut self, r: u32) -> ModelResult<f64> {
@@ -160,8 +212,10 @@ impl Fmi2Model for DeltaTrajectory {
 
     fn do_step(&mut self, t: f64, h: f64) -> ModelResult {
         let next = t + h;
-        let s =
-            reference(&self.params, next).map_err(|e| err(format!("step from t = {t} s: {e}")))?;
+        let s = self
+            .memo
+            .reference(&self.params, next)
+            .map_err(|e| err(format!("step from t = {t} s: {e}")))?;
         self.time = next;
         self.sample = Some(s);
         Ok(())
