@@ -64,6 +64,10 @@ pub const COSIM_ANNOTATION: &str = "org.it2flc-delta.cosim";
 /// The MIME type of an FMU component.
 pub const FMU_MIME: &str = "application/x-fmu-sharedlibrary";
 const PARAMETER_SET_MIME: &str = "application/x-ssp-parameter-set";
+/// The name of every component's exported `ssv:ParameterSet`: one name for the whole system,
+/// since ecos merges the sets of all components by name (`init("initialValues")`) and libcosim
+/// applies each component's first set by default.
+pub const PARAMETER_SET_NAME: &str = "initialValues";
 
 // ---------------------------------------------------------------------------------------------
 // A small XML tree (namespaces resolved).
@@ -586,8 +590,7 @@ pub fn export(config: &SystemConfig, out: &Path) -> Result<Exported> {
         if !parameters[fi].is_empty() {
             x.push_str("        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>\n");
             x.push_str(&format!(
-                "              <ssv:ParameterSet version=\"1.0\" name=\"{}\">\n                <ssv:Parameters>\n",
-                esc(&f.name)
+                "              <ssv:ParameterSet version=\"1.0\" name=\"{PARAMETER_SET_NAME}\">\n                <ssv:Parameters>\n"
             ));
             for (name, value) in &parameters[fi] {
                 let text = format!("{}.{name}", f.name);
