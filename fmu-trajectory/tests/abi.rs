@@ -284,3 +284,43 @@ fn fmu_state_round_trip_restores_time_and_outputs() {
     assert_eq!(fmu.get_real(&[Vr::LArm as u32]).unwrap(), [0.33]);
     assert_eq!(bits(&outputs(&mut fmu)), bits(&outputs(&mut other)));
 }
+
+/// Runs `n` steps of 1 ms from a fresh initialization with `geometry` set, returning the outputs
+/// after each step.
+fn run(fmu: &mut InProcess<DeltaTrajectory>, geometry: &[f64; 4], n: usize) -> Vec<Vec<f64>> {
+    assert_eq!(fmu.setup_experiment(0.0), Fmi2Status::Ok);
+    assert_eq!(fmu.set_real(&GEOMETRY, geometry), Fmi2Status::Ok);
+    assert_eq!(fmu.enter_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(fmu.exit_initialization_mode(), Fmi2Status::Ok);
+    (0..n)
+        .map(|k| {
+            assert_eq!(fmu.do_step(k as f64 * H, H), Fmi2Status::Ok);
+            outputs(fmu)
+        })
+        .collect()
+}
+
+#[test]
+fn runs_after_reset_serve_the_same_bits_and_a_new_geometry_its_own_reference() {
+    let nominal = [0.2, 0.045, 0.35, 0.75];
+    let longer = [0.2, 0.045, 0.3675, 0.75];
+    let mut fmu = instance();
+    let first = run(&mut fmu, &nominal, 500);
+    assert_eq!(fmu.reset(), Fmi2Status::Ok);
+    let again = run(&mut fmu, &nominal, 500);
+    assert_eq!(
+        first.iter().map(|r| bits(r)).collect::<Vec<_>>(),
+        again.iter().map(|r| bits(r)).collect::<Vec<_>>()
+    );
+    // After a reset with another geometry, the outputs are that geometry's reference, not the
+    // kept samples of the nominal one.
+    assert_eq!(fmu.reset(), Fmi2Status::Ok);
+    let other = run(&mut fmu, &longer, 500);
+    let mut params = RobotParams::default();
+    params.l_arm = longer[2];
+    for (k, row) in other.iter().enumerate() {
+        let t = k as f64 * H + H;
+        assert_eq!(bits(row), bits(&expected(&params, t)), "{t}");
+        assert_ne!(bits(row)[..3], bits(&first[k])[..3], "{t}");
+    }
+}
