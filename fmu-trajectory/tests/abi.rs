@@ -316,8 +316,10 @@ fn runs_after_reset_serve_the_same_bits_and_a_new_geometry_its_own_reference() {
     // kept samples of the nominal one.
     assert_eq!(fmu.reset(), Fmi2Status::Ok);
     let other = run(&mut fmu, &longer, 500);
-    let mut params = RobotParams::default();
-    params.l_arm = longer[2];
+    let params = RobotParams {
+        l_arm: longer[2],
+        ..Default::default()
+    };
     for (k, row) in other.iter().enumerate() {
         let t = k as f64 * H + H;
         assert_eq!(bits(row), bits(&expected(&params, t)), "{t}");

@@ -33,7 +33,9 @@ struct SystemArgs {
     /// A system description (TOML); default: the paper's closed loop (see `master system`).
     #[arg(long, value_name = "FILE")]
     system: Option<PathBuf>,
-    /// Where the embedded system finds its FMUs (built and packed there when missing).
+    /// Where the embedded system finds its FMUs (default: target/fmu when run inside the
+    /// project's workspace, where missing FMUs are built and packed; else `fmu` beside the
+    /// executable).
     #[arg(long, value_name = "DIR")]
     fmu_dir: Option<PathBuf>,
     /// Override a parameter, e.g. --set controller.Kp=10.24 --set plant.m_payload=0.5;
@@ -186,7 +188,7 @@ enum Command {
         #[arg(long, value_name = "CANDIDATES")]
         tuning: Option<usize>,
     },
-    /// Build the FMU crates in release and pack the .fmu files.
+    /// Build the FMU crates and pack the .fmu files (from inside the project's workspace).
     Pack {
         /// Output directory (default: target/fmu).
         #[arg(long, value_name = "DIR")]
@@ -194,26 +196,79 @@ enum Command {
     },
 }
 
-fn fmu_dir(arg: &Option<PathBuf>) -> PathBuf {
-    arg.clone().unwrap_or_else(fmu_pack::default_fmu_dir)
+/// The source tree this binary was built from, if the master runs inside it: only there may it
+/// build and pack missing FMUs itself (an installed binary has no sources to build from).
+fn workspace() -> Option<PathBuf> {
+    let root = fmu_pack::workspace_root().canonicalize().ok()?;
+    let cwd = std::env::current_dir().ok()?.canonicalize().ok()?;
+    (cwd.starts_with(&root) && root.join("fmu-pack").join("Cargo.toml").is_file()).then_some(root)
 }
 
-/// Builds and packs the project's FMUs into `dir`.
+/// The FMU folder: `--fmu-dir`, else `target/fmu` of the workspace when run inside it, else the
+/// folder `fmu` beside the executable (an installed layout).
+fn fmu_dir(arg: &Option<PathBuf>) -> PathBuf {
+    if let Some(d) = arg {
+        return d.clone();
+    }
+    if workspace().is_some() {
+        return fmu_pack::default_fmu_dir();
+    }
+    std::env::current_exe()
+        .ok()
+        .and_then(|e| e.parent().map(|p| p.join("fmu")))
+        .unwrap_or_else(|| PathBuf::from("fmu"))
+}
+
+/// The command that makes the FMUs in `dir`, for messages.
+fn pack_command(dir: &Path) -> String {
+    format!(
+        "`cargo run --release -p fmu-pack -- {}` in the project's workspace (or `master pack \
+         --fmu-dir {0}` run from it)",
+        dir.display()
+    )
+}
+
+/// Builds and packs the project's FMUs into `dir`; only from inside the workspace.
 fn pack_all(dir: &Path) -> Result<Vec<PathBuf>> {
-    fmu_pack::build_and_pack_all(dir).map_err(|e| master::Error::Fmu {
+    if workspace().is_none() {
+        return Err(Error::Fmu {
+            path: dir.to_path_buf(),
+            message: format!(
+                "packing needs the project's sources: run {}",
+                pack_command(dir)
+            ),
+        });
+    }
+    fmu_pack::build_and_pack_all(dir).map_err(|e| Error::Fmu {
         path: dir.to_path_buf(),
         message: format!("packing the FMUs failed: {e}"),
     })
 }
 
-/// The system of the arguments; for the embedded one, packs the FMUs first if missing.
+/// The system of the arguments. For the embedded one, missing FMUs are built and packed when
+/// the master runs inside its workspace, and are an error naming the command otherwise.
 fn load_system(args: &SystemArgs) -> Result<SystemConfig> {
     let mut config = match &args.system {
         Some(path) => SystemConfig::from_file(path)?,
         None => {
             let dir = fmu_dir(&args.fmu_dir);
             let config = master::paper_system::paper(&dir);
-            if config.fmu.iter().any(|f| !config.fmu_path(f).is_file()) {
+            let missing: Vec<PathBuf> = config
+                .fmu
+                .iter()
+                .map(|f| config.fmu_path(f))
+                .filter(|p| !p.is_file())
+                .collect();
+            if let Some(first) = missing.first() {
+                if workspace().is_none() {
+                    return Err(Error::Fmu {
+                        path: first.clone(),
+                        message: format!(
+                            "no such FMU file; make the FMUs with {}, or pass --fmu-dir",
+                            pack_command(&dir)
+                        ),
+                    });
+                }
                 eprintln!(
                     "master: building and packing the FMUs into {}",
                     dir.display()
@@ -697,14 +752,12 @@ fn main() -> ExitCode {
             Ok(true)
         }
         Command::ExportSsp { system, out } => export_ssp(system, out),
-        Command::Pack { fmu_dir: dir } => pack_all(&fmu_dir(dir))
-            .map(|paths| {
-                for p in paths {
-                    println!("{}", p.display());
-                }
-                true
-            })
-            .map_err(Error::from),
+        Command::Pack { fmu_dir: dir } => pack_all(&fmu_dir(dir)).map(|paths| {
+            for p in paths {
+                println!("{}", p.display());
+            }
+            true
+        }),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,

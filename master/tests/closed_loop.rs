@@ -5,7 +5,6 @@ mod common;
 use std::sync::Arc;
 
 use cosim::runner::{ParamValue, Runner, StepControl, System};
-use cosim::system::SystemConfig;
 use master::direct::DirectLoop;
 use master::objectives::{self, ObjectiveColumns};
 

@@ -213,3 +213,48 @@ fn the_command_line_marks_a_failed_run_incomplete_and_writes_whole_files() {
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("no variable named \"Kq\""));
 }
+
+#[test]
+fn outside_its_workspace_the_master_never_builds_and_names_the_packing_command() {
+    // An installed binary (here: run from a folder outside the workspace, without --fmu-dir)
+    // looks for its FMUs in `fmu` beside the executable and, when they are missing, says how
+    // to make them instead of running cargo on a source tree that may not exist.
+    let outside = std::env::temp_dir().join(format!("master-outside-{}", std::process::id()));
+    std::fs::create_dir_all(&outside).unwrap();
+    let exe_fmu_dir = Path::new(env!("CARGO_BIN_EXE_master"))
+        .parent()
+        .unwrap()
+        .join("fmu");
+    assert!(
+        !exe_fmu_dir.exists(),
+        "{} must not exist for this test",
+        exe_fmu_dir.display()
+    );
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_master"))
+        .args(["simulate", "--out"])
+        .arg(outside.join("run.csv"))
+        .current_dir(&outside)
+        .output()
+        .unwrap();
+    assert!(!run.status.success());
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("no such FMU file") && stderr.contains("cargo run --release -p fmu-pack"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("building and packing"), "{stderr}");
+    let pack = std::process::Command::new(env!("CARGO_BIN_EXE_master"))
+        .args(["pack", "--fmu-dir"])
+        .arg(outside.join("fmu"))
+        .current_dir(&outside)
+        .output()
+        .unwrap();
+    assert!(!pack.status.success());
+    assert!(
+        String::from_utf8_lossy(&pack.stderr).contains("packing needs the project's sources"),
+        "{}",
+        String::from_utf8_lossy(&pack.stderr)
+    );
+    assert!(!outside.join("fmu").exists() && !outside.join("run.csv").exists());
+    std::fs::remove_dir_all(&outside).unwrap();
+}
