@@ -14,6 +14,13 @@ use fmi::traits::FmiImport;
 use crate::error::{Error, Result};
 use crate::logcapture;
 
+/// Whether the zip archive at `path` lacks the entry `name` (`None`: not a readable zip).
+fn archive_lacks(path: &Path, name: &str) -> Option<bool> {
+    let file = std::fs::File::open(path).ok()?;
+    let archive = zip::ZipArchive::new(file).ok()?;
+    Some(archive.index_for_name(name).is_none())
+}
+
 /// The FMI type of a variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum VarType {
@@ -70,8 +77,12 @@ impl FmuArchive {
         if !path.is_file() {
             return Err(fail("no such FMU file".into()));
         }
-        let peek = fmi::import::peek_descr_path(path)
-            .map_err(|e| fail(format!("not a readable FMU archive: {e}")))?;
+        let peek = fmi::import::peek_descr_path(path).map_err(|e| {
+            fail(match archive_lacks(path, "modelDescription.xml") {
+                Some(true) => "the archive has no modelDescription.xml at its root".to_string(),
+                _ => format!("not a readable FMU archive: {e}"),
+            })
+        })?;
         if !peek.fmi_version.starts_with("2.") {
             return Err(fail(format!(
                 "fmiVersion is \"{}\"; this master runs FMI 2.0 Co-Simulation FMUs only",

@@ -227,6 +227,17 @@ impl SystemConfig {
             if self.fmu[..i].iter().any(|g| g.name == f.name) {
                 return bad(format!("two FMUs are named \"{}\"", f.name));
             }
+            // NaN and infinities are refused before anything runs (TOML, SSP and --set alike).
+            for (name, value) in &f.parameters {
+                if let toml::Value::Float(x) = value
+                    && !x.is_finite()
+                {
+                    return bad(format!(
+                        "parameter {}.{name} = {x:?} is not a finite number",
+                        f.name
+                    ));
+                }
+            }
         }
         Ok(())
     }
@@ -249,12 +260,17 @@ impl SystemConfig {
     pub fn apply(&mut self, overrides: &[Override]) -> Result<()> {
         for o in overrides {
             if o.fmu == "master" {
-                let v: f64 = o.value.parse().map_err(|_| {
-                    Error::config(
-                        "--set",
-                        format!("master.{} = {:?} is not a number", o.var, o.value),
-                    )
-                })?;
+                let v: f64 = o
+                    .value
+                    .parse()
+                    .ok()
+                    .filter(|v: &f64| v.is_finite())
+                    .ok_or_else(|| {
+                        Error::config(
+                            "--set",
+                            format!("master.{} = {:?} is not a finite number", o.var, o.value),
+                        )
+                    })?;
                 match o.var.as_str() {
                     "step" => self.step = v,
                     "stop_time" => self.stop_time = v,

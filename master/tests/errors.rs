@@ -65,6 +65,30 @@ fn missing_corrupt_and_wrong_fmus_are_refused_naming_the_file() {
     );
 
     let plant = common::fmu_dir().join("delta_robot.fmu");
+    let no_description = dir.join("no_description.fmu");
+    {
+        let mut archive = zip::ZipArchive::new(std::fs::File::open(&plant).unwrap()).unwrap();
+        let mut out = zip::ZipWriter::new(std::fs::File::create(&no_description).unwrap());
+        for i in 0..archive.len() {
+            let mut f = archive.by_index(i).unwrap();
+            let name = f.name().unwrap().to_string();
+            if name == "modelDescription.xml" {
+                continue;
+            }
+            let mut bytes = Vec::new();
+            std::io::Read::read_to_end(&mut f, &mut bytes).unwrap();
+            out.start_file(name, zip::write::SimpleFileOptions::default())
+                .unwrap();
+            out.write_all(&bytes).unwrap();
+        }
+        out.finish().unwrap();
+    }
+    let e = error_of(with_plant_at(no_description));
+    assert!(
+        e.contains("no_description.fmu") && e.contains("no modelDescription.xml"),
+        "{e}"
+    );
+
     let fmi3 = dir.join("fmi3.fmu");
     edited_fmu(&plant, &fmi3, |x| {
         x.replace("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"")
@@ -192,6 +216,13 @@ fn the_command_line_marks_a_failed_run_incomplete_and_writes_whole_files() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("run.csv.json")).unwrap()).unwrap();
     assert_eq!(summary["complete"], false);
     assert!(summary["error"].as_str().unwrap().contains("trajectory"));
+    // A run that stopped has no objectives, in the file and on the screen.
+    assert!(
+        summary["f1"].is_null() && summary["f2"].is_null(),
+        "{summary}"
+    );
+    let stdout = String::from_utf8_lossy(&status.stdout);
+    assert!(!stdout.contains("f1 (ITAE)"), "{stdout}");
     let csv = std::fs::read_to_string(&out).unwrap();
     let rows = csv.lines().count() - 1;
     assert_eq!(rows as u64, summary["rows"].as_u64().unwrap());
@@ -257,4 +288,46 @@ fn outside_its_workspace_the_master_never_builds_and_names_the_packing_command()
     );
     assert!(!outside.join("fmu").exists() && !outside.join("run.csv").exists());
     std::fs::remove_dir_all(&outside).unwrap();
+}
+
+#[test]
+fn non_finite_values_are_refused_before_anything_runs() {
+    let dir = common::scratch("errors-nan");
+    for (set, named) in [
+        ("controller.Kp=NaN", "controller.Kp"),
+        ("controller.Kp=inf", "controller.Kp"),
+        ("plant.m_payload=-inf", "plant.m_payload"),
+        ("master.step=nan", "master.step"),
+    ] {
+        let out = dir.join("run.csv");
+        let run = common::master_command(&["simulate", "--set", set], &out)
+            .output()
+            .unwrap();
+        assert!(!run.status.success(), "{set}");
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(
+            stderr.contains(named) && stderr.contains("not a finite number"),
+            "{set}: {stderr}"
+        );
+        assert!(!out.exists() && !dir.join("run.csv.json").exists(), "{set}");
+    }
+    // The same in a system file.
+    let mut c = master::paper_system::paper(&common::fmu_dir());
+    c.fmu[0]
+        .parameters
+        .insert("Ki".into(), toml::Value::Float(f64::NAN));
+    let text = toml::to_string(&c).unwrap();
+    let e = SystemConfig::parse(
+        &text,
+        Origin {
+            label: "nan.toml".into(),
+            base_dir: common::fmu_dir(),
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("nan.toml") && e.contains("controller.Ki = NaN is not a finite number"),
+        "{e}"
+    );
 }
