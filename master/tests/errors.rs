@@ -23,8 +23,8 @@ fn error_of(config: SystemConfig) -> String {
         .to_string()
 }
 
-/// Copies an .fmu with its modelDescription.xml passed through `edit`.
-fn edited_fmu(src: &Path, dst: &Path, edit: impl Fn(String) -> String) {
+/// Copies an .fmu, each entry passed through `entry(name, bytes)` (`None` leaves it out).
+fn rewritten_fmu(src: &Path, dst: &Path, entry: impl Fn(&str, Vec<u8>) -> Option<Vec<u8>>) {
     let mut archive = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
     let mut out = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
     for i in 0..archive.len() {
@@ -32,14 +32,24 @@ fn edited_fmu(src: &Path, dst: &Path, edit: impl Fn(String) -> String) {
         let name = f.name().unwrap().to_string();
         let mut bytes = Vec::new();
         std::io::Read::read_to_end(&mut f, &mut bytes).unwrap();
-        if name == "modelDescription.xml" {
-            bytes = edit(String::from_utf8(bytes).unwrap()).into_bytes();
+        if let Some(bytes) = entry(&name, bytes) {
+            out.start_file(name, zip::write::SimpleFileOptions::default())
+                .unwrap();
+            out.write_all(&bytes).unwrap();
         }
-        out.start_file(name, zip::write::SimpleFileOptions::default())
-            .unwrap();
-        out.write_all(&bytes).unwrap();
     }
     out.finish().unwrap();
+}
+
+/// Copies an .fmu with its modelDescription.xml passed through `edit`.
+fn edited_fmu(src: &Path, dst: &Path, edit: impl Fn(String) -> String) {
+    rewritten_fmu(src, dst, |name, bytes| {
+        Some(if name == "modelDescription.xml" {
+            edit(String::from_utf8(bytes).unwrap()).into_bytes()
+        } else {
+            bytes
+        })
+    });
 }
 
 fn with_plant_at(path: PathBuf) -> SystemConfig {
@@ -66,23 +76,9 @@ fn missing_corrupt_and_wrong_fmus_are_refused_naming_the_file() {
 
     let plant = common::fmu_dir().join("delta_robot.fmu");
     let no_description = dir.join("no_description.fmu");
-    {
-        let mut archive = zip::ZipArchive::new(std::fs::File::open(&plant).unwrap()).unwrap();
-        let mut out = zip::ZipWriter::new(std::fs::File::create(&no_description).unwrap());
-        for i in 0..archive.len() {
-            let mut f = archive.by_index(i).unwrap();
-            let name = f.name().unwrap().to_string();
-            if name == "modelDescription.xml" {
-                continue;
-            }
-            let mut bytes = Vec::new();
-            std::io::Read::read_to_end(&mut f, &mut bytes).unwrap();
-            out.start_file(name, zip::write::SimpleFileOptions::default())
-                .unwrap();
-            out.write_all(&bytes).unwrap();
-        }
-        out.finish().unwrap();
-    }
+    rewritten_fmu(&plant, &no_description, |name, bytes| {
+        (name != "modelDescription.xml").then_some(bytes)
+    });
     let e = error_of(with_plant_at(no_description));
     assert!(
         e.contains("no_description.fmu") && e.contains("no modelDescription.xml"),
