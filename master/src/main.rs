@@ -10,7 +10,7 @@ use cosim::system::{Algorithm, Override, SystemConfig};
 use master::experiments::Common;
 use master::experiments::Evaluator;
 use master::experiments::baseline::{PidConfig, PidResult};
-use master::experiments::sweep::{SweepConfig, SweepResult};
+use master::experiments::sweep::{KuRule, SweepConfig, SweepResult};
 use master::experiments::tune::{TuneConfig, TuneResult};
 use master::objectives::{self, ObjectiveColumns};
 use master::paper_system::PAPER_SYSTEM;
@@ -84,14 +84,22 @@ struct NsgaArgs {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Step 1 of the paper: blurring degree alpha from 0 to 1, the best Ku for each by a bounded
-    /// 1-D search on the summed RMSE (Ki = 0, Ka = Kp = Kd = 1); control surfaces at 0, 0.5, 1.
+    /// Step 1 of the paper: blurring degree alpha from 0 to 1 (Ki = 0, Ka = Kp = Kd = 1) and
+    /// Ku for each. By default Ku = Ku_crit / 2 (gain margin 2): Ku_crit, the smallest Ku at which
+    /// the loop is not stable (the run fails or f2 jumps 1.5-fold), by a 33-point log scan over
+    /// [1, 1e4] and bisection to 1 %. The chosen alpha has the least summed RMSE at its Ku.
+    /// Writes sweep.csv/json, Fig. 9, Ku(alpha), control surfaces and input sets
+    /// (docs/model.md section 3.3).
     Sweep {
         #[command(flatten)]
         run: RunArgs,
         /// Step of alpha.
         #[arg(long, default_value_t = 0.05)]
         alpha_step: f64,
+        /// How Ku is chosen per alpha: `margin` (Ku_crit / 2) or `search` (the Ku minimising
+        /// the summed RMSE in [1, 1000], the first reading; its margin Ku_crit / Ku is reported).
+        #[arg(long, value_enum, default_value = "margin")]
+        ku_rule: KuRule,
     },
     /// Step 2: NSGA-II over [Kp, Kd, Ki, Ka] (bounds 10..70, 0..5) with f1 <= 10, f2 <= 20;
     /// writes the Pareto set, min f1, min f2, a compromise and their responses. Resumable.
@@ -394,15 +402,34 @@ fn with_pool(
 }
 
 fn sweep(e: &Evaluator, alpha_step: f64, common: &Common) -> Result<SweepResult> {
+    sweep_with_rule(e, alpha_step, KuRule::Margin, common)
+}
+
+/// Step 1 with the given Ku rule; prints the chosen alpha, Ku and the margin.
+fn sweep_with_rule(
+    e: &Evaluator,
+    alpha_step: f64,
+    ku_rule: KuRule,
+    common: &Common,
+) -> Result<SweepResult> {
     let cfg = SweepConfig {
         alpha_step,
+        ku_rule,
         ..Default::default()
     };
     let r = master::experiments::sweep::run(e, &cfg, common)?;
+    let best = r.best();
     println!(
-        "step 1: best alpha = {:.2}, Ku = {:.4}, summed RMSE = {:.6} rad (paper: alpha 0.5, Ku 44){}",
+        "step 1 ({} rule): best alpha = {:.2}, Ku = {:.4}, Ku_crit = {}, summed RMSE = {:.6} rad \
+         (paper: alpha 0.5, Ku 44){}",
+        match ku_rule {
+            KuRule::Margin => "margin",
+            KuRule::Search => "search",
+        },
         r.best_alpha,
         r.best_ku,
+        best.and_then(|p| p.ku_crit)
+            .map_or("not found".to_string(), |k| format!("{k:.4}")),
         r.best_rmse_sum,
         if r.best_alpha_on_bound {
             "; alpha on a bound of [0, 1]"
@@ -410,14 +437,45 @@ fn sweep(e: &Evaluator, alpha_step: f64, common: &Common) -> Result<SweepResult>
             ""
         }
     );
-    for p in r.points.iter().filter(|p| p.ku_on_bound.is_some()) {
+    // Over the alphas whose Ku is not on a bound.
+    let margins: Vec<f64> = r
+        .points
+        .iter()
+        .filter(|p| p.ku_on_bound.is_none())
+        .filter_map(|p| p.margin)
+        .collect();
+    if let (Some(lo), Some(hi)) = (
+        margins.iter().copied().reduce(f64::min),
+        margins.iter().copied().reduce(f64::max),
+    ) {
+        println!(
+            "  margin Ku_crit / Ku: {lo:.3} to {hi:.3} over {} alphas",
+            margins.len()
+        );
+    }
+    for p in r.points.iter().filter(|p| !p.ku_crit_found) {
+        println!(
+            "  note: at alpha {:.2} no Ku_crit below {} (Ku = {:.1})",
+            p.alpha, cfg.scan_bounds.1, p.ku
+        );
+    }
+    for p in r
+        .points
+        .iter()
+        .filter(|p| ku_rule == KuRule::Search && p.ku_on_bound.is_some())
+    {
         println!(
             "  note: at alpha {:.2} the best Ku sits on the {} bound",
             p.alpha,
             p.ku_on_bound.as_deref().unwrap_or("?")
         );
     }
-    println!("  wrote {}", common.path("sweep.csv").display());
+    println!(
+        "  {} closed loops in {:.1} s; wrote {}",
+        r.evaluations(),
+        r.wall_seconds,
+        common.path("sweep.csv").display()
+    );
     Ok(r)
 }
 
@@ -717,9 +775,13 @@ fn main() -> ExitCode {
             tuning: Some(n),
             ..
         } => bench_tuning(system, *n),
-        Command::Sweep { run, alpha_step } => {
-            with_pool(run, |e, c| sweep(&e.0, *alpha_step, c).map(|_| true))
-        }
+        Command::Sweep {
+            run,
+            alpha_step,
+            ku_rule,
+        } => with_pool(run, |e, c| {
+            sweep_with_rule(&e.0, *alpha_step, *ku_rule, c).map(|_| true)
+        }),
         Command::Tune {
             run,
             nsga,

@@ -45,7 +45,8 @@ fn sweep_writes_rmse_per_alpha_and_surfaces() {
     for r in &rows {
         let (alpha, ku, rmse) = (r[0], r[1], &r[2..5]);
         assert!((0.0..=1.0).contains(&alpha));
-        assert!((1.0..=1000.0).contains(&ku), "Ku {ku}");
+        // Ku = Ku_crit / 2, or 1e4 / 2 where the scan to 1e4 stays stable (alpha 1).
+        assert!((1.0..=5000.0).contains(&ku), "Ku {ku}");
         assert!(rmse.iter().all(|&e| e > 0.0 && e < 0.5), "{rmse:?}");
     }
     let s = json(&out.join("sweep.json"));

@@ -1,38 +1,97 @@
-//! Step 1 of the paper (Sec. 5, Fig. 9 and 11): for each blurring degree alpha, the output
-//! scaling factor Ku that minimises the summed RMSE of the three joints, found by a bounded
-//! 1-D search (a 13-point log grid, then Brent on ln Ku between the best point's neighbours,
-//! Ku in [1, 1000]); Ki = 0, Ka = Kp = Kd = 1.
+//! Step 1 of the paper (Sec. 5, Fig. 8-11; docs/model.md section 3.3): for each blurring degree
+//! alpha, the output scaling factor Ku, with Ki = 0, Ka = Kp = Kd = 1.
+//!
+//! - [`KuRule::Margin`] (default): the ultimate-gain rule. A log scan of Ku over [1, 1e4] and a
+//!   bisection in ln Ku find Ku_crit, the smallest Ku at which the loop is not stable; then
+//!   Ku = Ku_crit / 2, a gain margin of 2 (6 dB).
+//! - [`KuRule::Search`]: the first reading, the Ku minimising the summed RMSE (a 13-point log
+//!   grid, then Brent on ln Ku between the best point's neighbours, Ku in [1, 1000]). Its
+//!   margin Ku_crit / Ku is reported too.
+//!
+//! The chosen alpha has the least summed RMSE at its Ku.
+
+use std::fmt::Write as _;
+use std::sync::atomic::Ordering;
 
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
 
-use super::{Common, ControllerHandles, Evaluator};
+use super::{Common, ControllerHandles, Evaluator, Outcome};
 use crate::error::{Error, Result};
 use crate::output;
 use crate::report::plot::{Plot, Series, heatmap_svg};
 
-/// Points of the log-spaced Ku grid scanned before the Brent refinement (plus one).
+/// Points of the log-spaced Ku grid of the free search (plus one).
 const GRID: usize = 12;
+
+/// The gain margin of the revised rule: Ku = Ku_crit / 2 (6 dB).
+pub const GAIN_MARGIN: f64 = 2.0;
+
+/// The paper's step-1 result (Sec. 5): alpha 0.5, Ku 44.
+pub const PAPER_ALPHA: f64 = 0.5;
+/// See [`PAPER_ALPHA`].
+pub const PAPER_KU: f64 = 44.0;
+
+/// Step-1 gains other than Ku: `[Kp, Kd, Ki, Ka] = [1, 1, 0, 1]`.
+const STEP1_GAINS: [f64; 4] = [1.0, 1.0, 0.0, 1.0];
+
+/// How Ku is chosen for each alpha.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum KuRule {
+    /// Ku = Ku_crit / 2: the ultimate-gain rule with a gain margin of 2 (docs/model.md 3.3).
+    #[default]
+    Margin,
+    /// The Ku that minimises the summed RMSE (the first reading; no margin).
+    Search,
+}
 
 /// Sweep settings.
 #[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default)]
 pub struct SweepConfig {
     /// Step of alpha (0 to 1).
     pub alpha_step: f64,
-    /// Ku search interval.
+    /// How Ku is chosen.
+    pub ku_rule: KuRule,
+    /// Ku interval of the free search (`--ku-rule search`).
     pub ku_bounds: (f64, f64),
-    /// Brent tolerance on ln Ku.
+    /// Brent tolerance on ln Ku of the free search.
     pub ku_tolerance: f64,
+    /// Ku interval of the stability scan.
+    pub scan_bounds: (f64, f64),
+    /// Points of the log-spaced stability scan, both ends included.
+    pub scan_points: usize,
+    /// Bisection stops when Ku_crit's bracket [stable, unstable] is this narrow (relative).
+    pub bisection_tolerance: f64,
+    /// Not stable: f2 above this times the reference f2 (or the run failed).
+    pub instability_ratio: f64,
 }
 
 impl Default for SweepConfig {
     fn default() -> Self {
         SweepConfig {
             alpha_step: 0.05,
+            ku_rule: KuRule::Margin,
             ku_bounds: (1.0, 1000.0),
             ku_tolerance: 1e-3,
+            scan_bounds: (1.0, 1e4),
+            scan_points: 33,
+            bisection_tolerance: 0.01,
+            instability_ratio: 1.5,
         }
     }
+}
+
+/// Reads `null` (how JSON writes a non-finite number) as +inf.
+fn inf_if_null<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
+}
+
+/// [`inf_if_null`] for the three joints.
+fn inf_if_null3<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<[f64; 3], D::Error> {
+    let v = <[Option<f64>; 3]>::deserialize(d)?;
+    Ok(v.map(|x| x.unwrap_or(f64::INFINITY)))
 }
 
 /// One alpha of the sweep.
@@ -40,16 +99,61 @@ impl Default for SweepConfig {
 pub struct SweepPoint {
     /// Blurring degree.
     pub alpha: f64,
-    /// Best Ku.
+    /// The chosen Ku (Ku_crit / 2, or the free search's optimum).
     pub ku: f64,
     /// RMSE per joint at that Ku (rad).
+    #[serde(deserialize_with = "inf_if_null3")]
     pub rmse: [f64; 3],
-    /// Summed RMSE (the minimised value).
+    /// Summed RMSE at that Ku (rad).
+    #[serde(deserialize_with = "inf_if_null")]
     pub rmse_sum: f64,
-    /// "lower"/"upper" if the optimum sits on a bound of the Ku interval.
+    /// "lower"/"upper" if Ku sits on a bound: of the search interval, or for the margin rule
+    /// "upper" when no Ku_crit was found in the scan, "lower" when the scan's first Ku was
+    /// already not stable.
     pub ku_on_bound: Option<String>,
-    /// Closed loops simulated.
+    /// Closed loops simulated for this alpha.
     pub evaluations: usize,
+    /// The smallest Ku found not stable (the bisection bracket's unstable end); `None` when
+    /// the whole scan was stable.
+    #[serde(default)]
+    pub ku_crit: Option<f64>,
+    /// Whether a Ku_crit was found in the scan interval (else Ku = upper scan bound / 2).
+    #[serde(default)]
+    pub ku_crit_found: bool,
+    /// Ku_crit / Ku: 2 for the margin rule, about 1 for the free search.
+    #[serde(default)]
+    pub margin: Option<f64>,
+    /// The reference f2 of the stability test (N m): f2 of the last scan run before the
+    /// first jump.
+    #[serde(default)]
+    pub f2_ref: f64,
+    /// ITAE at Ku (rad s^2).
+    #[serde(default, deserialize_with = "inf_if_null")]
+    pub f1: f64,
+    /// Mean |torque| summed over the joints at Ku (N m).
+    #[serde(default, deserialize_with = "inf_if_null")]
+    pub f2: f64,
+    /// The run at Ku is stable by the rule's test.
+    #[serde(default)]
+    pub stable: bool,
+    /// f2 of the run at 2 Ku (N m; of the rows simulated if it failed).
+    #[serde(default, deserialize_with = "inf_if_null")]
+    pub f2_at_2ku: f64,
+    /// The run at 2 Ku reached the stop time.
+    #[serde(default)]
+    pub complete_at_2ku: bool,
+    /// The run at 2 Ku is stable by the rule's test (false where Ku_crit = 2 Ku).
+    #[serde(default)]
+    pub stable_at_2ku: bool,
+}
+
+/// A figure written by the sweep.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SweepFigure {
+    /// File name in the output folder.
+    pub file: String,
+    /// Caption.
+    pub caption: String,
 }
 
 /// The sweep's result.
@@ -59,14 +163,24 @@ pub struct SweepResult {
     pub config: SweepConfig,
     /// All alphas.
     pub points: Vec<SweepPoint>,
-    /// The alpha with the lowest summed RMSE.
+    /// The chosen alpha: the lowest summed RMSE at its Ku.
     pub best_alpha: f64,
     /// Its Ku.
     pub best_ku: f64,
     /// Its summed RMSE.
+    #[serde(deserialize_with = "inf_if_null")]
     pub best_rmse_sum: f64,
     /// Whether the best alpha is on a bound of [0, 1].
     pub best_alpha_on_bound: bool,
+    /// The gain margin of the margin rule.
+    #[serde(default)]
+    pub gain_margin: f64,
+    /// Figures written (SVG), in report order.
+    #[serde(default)]
+    pub figures: Vec<SweepFigure>,
+    /// Wall time of the sweep (s).
+    #[serde(default)]
+    pub wall_seconds: f64,
 }
 
 impl SweepResult {
@@ -76,120 +190,330 @@ impl SweepResult {
             .iter()
             .min_by(|a, b| (a.alpha - alpha).abs().total_cmp(&(b.alpha - alpha).abs()))
     }
+
+    /// The chosen alpha's point.
+    pub fn best(&self) -> Option<&SweepPoint> {
+        self.at(self.best_alpha)
+    }
+
+    /// Total closed loops simulated.
+    pub fn evaluations(&self) -> usize {
+        self.points.iter().map(|p| p.evaluations).sum()
+    }
 }
 
-/// Runs the sweep (alphas in parallel) and writes sweep.csv, sweep.json, fig9 and the surfaces.
-pub fn run(e: &Evaluator, cfg: &SweepConfig, common: &Common) -> Result<SweepResult> {
-    if !(cfg.alpha_step > 0.0 && cfg.alpha_step <= 1.0) {
-        return Err(Error::config(
-            "sweep",
-            format!("alpha step {} must be in (0, 1]", cfg.alpha_step),
-        ));
+/// The rule's stability test: the run completed and its f2 is at most `ratio * f2_ref`.
+pub fn is_stable(o: &Outcome, f2_ref: f64, ratio: f64) -> bool {
+    o.complete && o.objectives.f2.is_finite() && o.objectives.f2 <= ratio * f2_ref
+}
+
+/// The runs of one alpha, kept by Ku so that none is simulated twice.
+struct Runs<'a> {
+    e: &'a Evaluator,
+    h: &'a ControllerHandles,
+    alpha: f64,
+    seen: Vec<(f64, Outcome)>,
+}
+
+impl<'a> Runs<'a> {
+    fn new(e: &'a Evaluator, h: &'a ControllerHandles, alpha: f64) -> Self {
+        Runs {
+            e,
+            h,
+            alpha,
+            seen: Vec::new(),
+        }
     }
-    let h = ControllerHandles::new(e)?;
-    let n = (1.0 / cfg.alpha_step).round() as usize;
-    if ((n as f64) * cfg.alpha_step - 1.0).abs() > 1e-9 {
-        return Err(Error::config(
-            "sweep",
-            format!(
-                "alpha step {} does not divide [0, 1] into equal steps",
-                cfg.alpha_step
-            ),
-        ));
+
+    fn run(&mut self, ku: f64) -> Outcome {
+        if let Some((_, o)) = self.seen.iter().find(|(k, _)| k.to_bits() == ku.to_bits()) {
+            return o.clone();
+        }
+        let o = self.e.evaluate(&self.h.fuzzy(self.alpha, ku, STEP1_GAINS));
+        self.seen.push((ku, o.clone()));
+        o
     }
-    let alphas: Vec<f64> = (0..=n)
-        .map(|i| (i as f64 * cfg.alpha_step).min(1.0))
-        .collect();
-    let bar = common.bar(alphas.len() as u64, "step 1: alpha sweep");
+}
+
+/// Ku_crit of one alpha (docs/model.md section 3.3).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CriticalGain {
+    /// The smallest Ku found not stable; `None` if the whole scan was stable.
+    pub ku_crit: Option<f64>,
+    /// The scan's first Ku was already not stable (Ku_crit is then that Ku).
+    pub unstable_at_lowest: bool,
+    /// The reference f2 of the test (N m).
+    pub f2_ref: f64,
+}
+
+/// The log-spaced scan grid over `bounds`, both ends exact.
+fn scan_grid(bounds: (f64, f64), points: usize) -> Vec<f64> {
+    let (lo, hi) = bounds;
+    let n = points.max(2);
+    (0..n)
+        .map(|j| {
+            if j + 1 == n {
+                hi
+            } else {
+                lo * (hi / lo).powf(j as f64 / (n - 1) as f64)
+            }
+        })
+        .collect()
+}
+
+/// Scan and bisection for Ku_crit. The reference f2 is that of the last scan run before the
+/// first jump (a failed run, or f2 above `instability_ratio` times the previous run's): at low
+/// Ku the torque, and f2 with it, grows with Ku, so a fixed smallest f2 would not do.
+fn critical_gain(runs: &mut Runs, cfg: &SweepConfig, common: &Common) -> Result<CriticalGain> {
+    let grid = scan_grid(cfg.scan_bounds, cfg.scan_points);
+    let ratio = cfg.instability_ratio;
+    let mut outcomes: Vec<Outcome> = Vec::new();
+    let mut f2_ref: Option<f64> = None;
+    for &ku in &grid {
+        if common.cancel.load(Ordering::Relaxed) {
+            return Err(Error::config("sweep", "cancelled (Ctrl-C)"));
+        }
+        let o = runs.run(ku);
+        let f2 = o.objectives.f2;
+        let jump = !o.complete
+            || !f2.is_finite()
+            || f2_ref.is_some_and(|prev| prev > 0.0 && f2 > ratio * prev);
+        outcomes.push(o);
+        if jump {
+            break;
+        }
+        f2_ref = Some(f2);
+    }
+    let Some(f2_ref) = f2_ref else {
+        return Ok(CriticalGain {
+            ku_crit: Some(grid[0]),
+            unstable_at_lowest: true,
+            f2_ref: 0.0,
+        });
+    };
+    let Some(j) = outcomes.iter().position(|o| !is_stable(o, f2_ref, ratio)) else {
+        return Ok(CriticalGain {
+            ku_crit: None,
+            unstable_at_lowest: false,
+            f2_ref,
+        });
+    };
+    if j == 0 {
+        return Ok(CriticalGain {
+            ku_crit: Some(grid[0]),
+            unstable_at_lowest: true,
+            f2_ref,
+        });
+    }
+    let (mut lo, mut hi) = (grid[j - 1], grid[j]);
+    while hi / lo > 1.0 + cfg.bisection_tolerance {
+        if common.cancel.load(Ordering::Relaxed) {
+            return Err(Error::config("sweep", "cancelled (Ctrl-C)"));
+        }
+        let mid = (lo * hi).sqrt();
+        if is_stable(&runs.run(mid), f2_ref, ratio) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(CriticalGain {
+        ku_crit: Some(hi),
+        unstable_at_lowest: false,
+        f2_ref,
+    })
+}
+
+/// The free search: the Ku minimising the summed RMSE, and on which bound it sits.
+fn search_ku(runs: &mut Runs, cfg: &SweepConfig) -> Result<(f64, Option<String>)> {
     let brent = optim::scalar::BrentConfig {
         xtol_abs: cfg.ku_tolerance,
         ..Default::default()
     };
+    let mut objective = |ku: f64| {
+        let o = runs.run(ku);
+        if o.complete {
+            o.objectives.rmse_sum()
+        } else {
+            f64::INFINITY
+        }
+    };
+    // The summed RMSE over Ku can have several local minima: scan a log grid first,
+    // then refine with Brent between the best grid point's neighbours.
+    let (lo, hi) = cfg.ku_bounds;
+    let grid = scan_grid((lo, hi), GRID + 1);
+    let values: Vec<f64> = grid.iter().map(|&k| objective(k)).collect();
+    let j = (0..values.len())
+        .min_by(|&a, &b| values[a].total_cmp(&values[b]))
+        .unwrap_or(0);
+    let (a, b) = (grid[j.saturating_sub(1)], grid[(j + 1).min(GRID)]);
+    let r = optim::scalar::minimize_log(objective, a, b, &brent)
+        .map_err(|err| Error::config("sweep", err.to_string()))?;
+    // On a bound of the whole interval, not of the bracket.
+    let on_bound = if (r.x - lo).abs() <= 1e-9 * lo {
+        Some("lower".to_string())
+    } else if (r.x - hi).abs() <= 1e-9 * hi {
+        Some("upper".to_string())
+    } else {
+        None
+    };
+    Ok((r.x, on_bound))
+}
+
+/// One alpha: Ku_crit, the chosen Ku, and the runs at Ku and 2 Ku.
+fn sweep_alpha(
+    e: &Evaluator,
+    h: &ControllerHandles,
+    alpha: f64,
+    cfg: &SweepConfig,
+    common: &Common,
+) -> Result<SweepPoint> {
+    if common.cancel.load(Ordering::Relaxed) {
+        return Err(Error::config("sweep", "cancelled (Ctrl-C)"));
+    }
+    let mut runs = Runs::new(e, h, alpha);
+    let crit = critical_gain(&mut runs, cfg, common)?;
+    let (ku, ku_on_bound) = match cfg.ku_rule {
+        KuRule::Margin => match crit.ku_crit {
+            Some(k) if crit.unstable_at_lowest => (k / GAIN_MARGIN, Some("lower".to_string())),
+            Some(k) => (k / GAIN_MARGIN, None),
+            None => (cfg.scan_bounds.1 / GAIN_MARGIN, Some("upper".to_string())),
+        },
+        KuRule::Search => search_ku(&mut runs, cfg)?,
+    };
+    let at_ku = runs.run(ku);
+    let at_2ku = runs.run(GAIN_MARGIN * ku);
+    let ratio = cfg.instability_ratio;
+    let rmse = if at_ku.complete {
+        at_ku.objectives.rmse
+    } else {
+        [f64::INFINITY; 3]
+    };
+    let finite = |x: f64| if x.is_finite() { x } else { f64::INFINITY };
+    Ok(SweepPoint {
+        alpha,
+        ku,
+        rmse,
+        rmse_sum: rmse.iter().sum(),
+        ku_on_bound,
+        evaluations: runs.seen.len(),
+        ku_crit: crit.ku_crit,
+        ku_crit_found: crit.ku_crit.is_some(),
+        margin: crit.ku_crit.map(|k| k / ku),
+        f2_ref: crit.f2_ref,
+        f1: if at_ku.complete {
+            finite(at_ku.objectives.f1)
+        } else {
+            f64::INFINITY
+        },
+        f2: if at_ku.complete {
+            finite(at_ku.objectives.f2)
+        } else {
+            f64::INFINITY
+        },
+        stable: is_stable(&at_ku, crit.f2_ref, ratio),
+        f2_at_2ku: finite(at_2ku.objectives.f2),
+        complete_at_2ku: at_2ku.complete,
+        stable_at_2ku: is_stable(&at_2ku, crit.f2_ref, ratio),
+    })
+}
+
+/// The alphas of the sweep, 0 to 1 in equal steps.
+fn alphas(step: f64) -> Result<Vec<f64>> {
+    if !(step > 0.0 && step <= 1.0) {
+        return Err(Error::config(
+            "sweep",
+            format!("alpha step {step} must be in (0, 1]"),
+        ));
+    }
+    let n = (1.0 / step).round() as usize;
+    if ((n as f64) * step - 1.0).abs() > 1e-9 {
+        return Err(Error::config(
+            "sweep",
+            format!("alpha step {step} does not divide [0, 1] into equal steps"),
+        ));
+    }
+    Ok((0..=n).map(|i| (i as f64 * step).min(1.0)).collect())
+}
+
+/// Checks the scan settings.
+fn check(cfg: &SweepConfig) -> Result<()> {
+    let (lo, hi) = cfg.scan_bounds;
+    let (slo, shi) = cfg.ku_bounds;
+    let bad = if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+        Some(format!("scan bounds [{lo}, {hi}] must satisfy 0 < lo < hi"))
+    } else if !(slo > 0.0 && shi > slo && shi.is_finite()) {
+        Some(format!(
+            "search bounds [{slo}, {shi}] must satisfy 0 < lo < hi"
+        ))
+    } else if cfg.scan_points < 2 {
+        Some("the scan needs at least 2 points".into())
+    } else if !(cfg.bisection_tolerance > 0.0 && cfg.bisection_tolerance.is_finite()) {
+        Some(format!(
+            "bisection tolerance {} must be positive",
+            cfg.bisection_tolerance
+        ))
+    } else if !(cfg.instability_ratio > 1.0 && cfg.instability_ratio.is_finite()) {
+        Some(format!(
+            "instability ratio {} must exceed 1",
+            cfg.instability_ratio
+        ))
+    } else {
+        None
+    };
+    match bad {
+        Some(m) => Err(Error::config("sweep", m)),
+        None => Ok(()),
+    }
+}
+
+/// Runs the sweep (alphas in parallel, each alpha's runs in order, so the result does not
+/// depend on the number of threads) and writes sweep.csv, sweep.json and the figures.
+pub fn run(e: &Evaluator, cfg: &SweepConfig, common: &Common) -> Result<SweepResult> {
+    let start = std::time::Instant::now();
+    check(cfg)?;
+    let alphas = alphas(cfg.alpha_step)?;
+    let h = ControllerHandles::new(e)?;
+    let label = match cfg.ku_rule {
+        KuRule::Margin => "step 1: Ku_crit per alpha",
+        KuRule::Search => "step 1: Ku search per alpha",
+    };
+    let bar = common.bar(alphas.len() as u64, label);
     let points: Vec<Result<SweepPoint>> = alphas
         .par_iter()
         .map(|&alpha| {
-            if common.cancel.load(std::sync::atomic::Ordering::Relaxed) {
-                return Err(Error::config("sweep", "cancelled (Ctrl-C)"));
-            }
-            // Every evaluation is kept, so that the best one is not simulated again.
-            let seen = std::cell::RefCell::new(Vec::<(f64, super::Outcome)>::new());
-            let objective = |ku: f64| {
-                let o = e.evaluate(&h.fuzzy(alpha, ku, [1.0, 1.0, 0.0, 1.0]));
-                let value = if o.complete {
-                    o.objectives.rmse_sum()
-                } else {
-                    f64::INFINITY
-                };
-                seen.borrow_mut().push((ku, o));
-                value
-            };
-            // The summed RMSE over Ku can have several local minima: scan a log grid first,
-            // then refine with Brent between the best grid point's neighbours.
-            let (lo, hi) = cfg.ku_bounds;
-            let grid: Vec<f64> = (0..=GRID)
-                .map(|j| lo * (hi / lo).powf(j as f64 / GRID as f64))
-                .collect();
-            let values: Vec<f64> = grid.iter().map(|&k| objective(k)).collect();
-            let j = (0..values.len())
-                .min_by(|&a, &b| values[a].total_cmp(&values[b]))
-                .unwrap_or(0);
-            let (a, b) = (grid[j.saturating_sub(1)], grid[(j + 1).min(GRID)]);
-            let mut r = optim::scalar::minimize_log(objective, a, b, &brent)
-                .map_err(|err| Error::config("sweep", err.to_string()))?;
-            r.evaluations += grid.len();
-            // On a bound of the whole interval, not of the bracket.
-            r.on_bound = if (r.x - lo).abs() <= 1e-9 * lo {
-                Some(optim::problem::Side::Lower)
-            } else if (r.x - hi).abs() <= 1e-9 * hi {
-                Some(optim::problem::Side::Upper)
-            } else {
-                None
-            };
-            let known = seen
-                .borrow()
-                .iter()
-                .find(|(ku, _)| ku.to_bits() == r.x.to_bits())
-                .map(|(_, o)| o.clone());
-            let best = match known {
-                Some(o) => o,
-                None => {
-                    r.evaluations += 1;
-                    e.evaluate(&h.fuzzy(alpha, r.x, [1.0, 1.0, 0.0, 1.0]))
-                }
-            };
+            let p = sweep_alpha(e, &h, alpha, cfg, common);
             bar.inc(1);
-            // An incomplete run (failed somewhere) is never a result.
-            let rmse = if best.complete {
-                best.objectives.rmse
-            } else {
-                [f64::INFINITY; 3]
-            };
-            Ok(SweepPoint {
-                alpha,
-                ku: r.x,
-                rmse,
-                rmse_sum: rmse.iter().sum(),
-                ku_on_bound: r.on_bound.map(|s| format!("{s:?}").to_lowercase()),
-                evaluations: r.evaluations,
-            })
+            p
         })
         .collect();
     bar.finish_and_clear();
     let points = points.into_iter().collect::<Result<Vec<_>>>()?;
     let best = points
         .iter()
-        .filter(|p| p.rmse_sum.is_finite())
+        .filter(|p| p.rmse_sum.is_finite() && (cfg.ku_rule == KuRule::Search || p.stable))
         .min_by(|a, b| a.rmse_sum.total_cmp(&b.rmse_sum))
-        .ok_or_else(|| Error::config("sweep", "no alpha gave a complete run"))?;
-    let result = SweepResult {
+        .ok_or_else(|| Error::config("sweep", "no alpha gave a stable, complete run at its Ku"))?;
+    let mut result = SweepResult {
         config: cfg.clone(),
         best_alpha: best.alpha,
         best_ku: best.ku,
         best_rmse_sum: best.rmse_sum,
         best_alpha_on_bound: best.alpha <= 0.0 || best.alpha >= 1.0,
         points: points.clone(),
+        gain_margin: GAIN_MARGIN,
+        figures: Vec::new(),
+        wall_seconds: 0.0,
     };
-    // Files.
+    write_csv(common, &points)?;
+    result.figures = write_figures(common, &result)?;
+    result.wall_seconds = start.elapsed().as_secs_f64();
+    output::write_json(&common.path("sweep.json"), &result)?;
+    Ok(result)
+}
+
+/// sweep.csv: one row per alpha (flags as 0/1, a missing Ku_crit as NaN).
+fn write_csv(common: &Common, points: &[SweepPoint]) -> Result<()> {
     let columns: Vec<String> = [
         "alpha",
         "Ku",
@@ -199,12 +523,23 @@ pub fn run(e: &Evaluator, cfg: &SweepConfig, common: &Common) -> Result<SweepRes
         "rmse_sum",
         "Ku_on_bound",
         "evaluations",
+        "Ku_crit",
+        "Ku_crit_found",
+        "margin",
+        "f1",
+        "f2",
+        "stable",
+        "f2_ref",
+        "f2_at_2Ku",
+        "complete_at_2Ku",
+        "stable_at_2Ku",
     ]
     .iter()
     .map(|s| s.to_string())
     .collect();
+    let flag = |b: bool| if b { 1.0 } else { 0.0 };
     let mut data = Vec::new();
-    for p in &points {
+    for p in points {
         let bound = match p.ku_on_bound.as_deref() {
             Some("lower") => -1.0,
             Some(_) => 1.0,
@@ -219,14 +554,33 @@ pub fn run(e: &Evaluator, cfg: &SweepConfig, common: &Common) -> Result<SweepRes
             p.rmse_sum,
             bound,
             p.evaluations as f64,
+            p.ku_crit.unwrap_or(f64::NAN),
+            flag(p.ku_crit_found),
+            p.margin.unwrap_or(f64::NAN),
+            p.f1,
+            p.f2,
+            flag(p.stable),
+            p.f2_ref,
+            p.f2_at_2ku,
+            flag(p.complete_at_2ku),
+            flag(p.stable_at_2ku),
         ]);
     }
-    output::write_csv(&common.path("sweep.csv"), &columns, &data)?;
-    output::write_json(&common.path("sweep.json"), &result)?;
+    output::write_csv(&common.path("sweep.csv"), &columns, &data)
+}
+
+/// Figures: Fig. 9 (RMSE against alpha), Ku and Ku_crit against alpha, the control surfaces
+/// (Fig. 11) and the input sets (Fig. 8, 10). Returns them in report order.
+fn write_figures(common: &Common, r: &SweepResult) -> Result<Vec<SweepFigure>> {
+    let mut figures = Vec::new();
+    let points = &r.points;
     let a: Vec<f64> = points.iter().map(|p| p.alpha).collect();
+    let rule = match r.config.ku_rule {
+        KuRule::Margin => "Ku = Ku_crit / 2",
+        KuRule::Search => "Ku by free search",
+    };
     let mut plot = Plot {
-        title: "Fig. 9: RMSE of each joint against the blurring degree (Ku optimised per alpha)"
-            .into(),
+        title: format!("Fig. 9: RMSE against the blurring degree ({rule})"),
         x_label: "blurring degree alpha".into(),
         y_label: "RMSE (rad)".into(),
         ..Default::default()
@@ -238,29 +592,79 @@ pub fn run(e: &Evaluator, cfg: &SweepConfig, common: &Common) -> Result<SweepRes
             points.iter().map(|p| p.rmse[j]).collect(),
         ));
     }
-    output::write_atomic(
-        &common.path("fig9_rmse_vs_alpha.svg"),
-        plot.to_svg().as_bytes(),
-    )?;
+    plot.series.push(Series::line(
+        "sum of the joints",
+        a.clone(),
+        points.iter().map(|p| p.rmse_sum).collect(),
+    ));
+    let file = "fig9_rmse_vs_alpha.svg".to_string();
+    output::write_atomic(&common.path(&file), plot.to_svg().as_bytes())?;
+    figures.push(SweepFigure {
+        file,
+        caption: format!(
+            "Fig. 9: RMSE of each joint and their sum against the blurring degree ({rule})"
+        ),
+    });
+    let ku_label = match r.config.ku_rule {
+        KuRule::Margin => "Ku = Ku_crit / 2",
+        KuRule::Search => "Ku (free search)",
+    };
     let ku_plot = Plot {
-        title: "Best output scaling factor Ku against alpha".into(),
+        title: "Ku and Ku_crit against the blurring degree".into(),
         x_label: "blurring degree alpha".into(),
         y_label: "Ku (N m)".into(),
-        series: vec![Series::line(
-            "Ku*",
-            a,
-            points.iter().map(|p| p.ku).collect(),
-        )],
+        series: vec![
+            Series::line(
+                "Ku_crit",
+                a.clone(),
+                points
+                    .iter()
+                    .map(|p| p.ku_crit.unwrap_or(f64::NAN))
+                    .collect(),
+            ),
+            Series::line(ku_label, a, points.iter().map(|p| p.ku).collect()),
+        ],
         log_y: true,
     };
-    output::write_atomic(
-        &common.path("sweep_ku_vs_alpha.svg"),
-        ku_plot.to_svg().as_bytes(),
-    )?;
+    let file = "sweep_ku_vs_alpha.svg".to_string();
+    output::write_atomic(&common.path(&file), ku_plot.to_svg().as_bytes())?;
+    figures.push(SweepFigure {
+        file,
+        caption: format!(
+            "Ku_crit and {ku_label} against the blurring degree (no Ku_crit point where the scan to {} stayed stable)",
+            r.config.scan_bounds.1
+        ),
+    });
     for alpha in [0.0, 0.5, 1.0] {
         write_surface(common, alpha)?;
+        figures.push(SweepFigure {
+            file: format!("fig11_surface_alpha_{}.svg", tag1(alpha)),
+            caption: format!("Fig. 11: control surface U(E, Ed) at alpha = {alpha:.1}"),
+        });
     }
-    Ok(result)
+    let mut shown: Vec<f64> = Vec::new();
+    for alpha in [0.0, 0.5, r.best_alpha] {
+        if shown.iter().any(|s| (s - alpha).abs() < 1e-9) {
+            continue;
+        }
+        shown.push(alpha);
+        let chosen = (alpha - r.best_alpha).abs() < 1e-9;
+        let file = write_membership(common, alpha)?;
+        figures.push(SweepFigure {
+            file,
+            caption: format!(
+                "Fig. {}: input sets N and P, upper and lower membership, alpha = {alpha:.2}{}",
+                if chosen { 10 } else { 8 },
+                if chosen { " (the chosen alpha)" } else { "" }
+            ),
+        });
+    }
+    Ok(figures)
+}
+
+/// `0.5` as `0_5` (file names of the surfaces).
+fn tag1(alpha: f64) -> String {
+    format!("{alpha:.1}").replace('.', "_")
 }
 
 /// The control surface U(E, Ed) of the fuzzy core at `alpha` (Fig. 11): CSV and SVG heat map.
@@ -285,7 +689,7 @@ pub fn write_surface(common: &Common, alpha: f64) -> Result<()> {
         }
         z.push(row);
     }
-    let tag = format!("{alpha:.1}").replace('.', "_");
+    let tag = tag1(alpha);
     let cols: Vec<String> = ["E", "Ed", "U"].iter().map(|s| s.to_string()).collect();
     output::write_csv(
         &common.path(&format!("surface_alpha_{tag}.csv")),
@@ -304,4 +708,253 @@ pub fn write_surface(common: &Common, alpha: f64) -> Result<()> {
         &common.path(&format!("fig11_surface_alpha_{tag}.svg")),
         svg.as_bytes(),
     )
+}
+
+/// The input sets N and P at `alpha`, upper and lower membership over [-1, 1] (Fig. 8, 10):
+/// CSV and SVG; returns the SVG's file name.
+pub fn write_membership(common: &Common, alpha: f64) -> Result<String> {
+    let flc = it2_fuzzy::flc::It2Flc::new(it2_fuzzy::flc::FlcConfig {
+        alpha,
+        ..Default::default()
+    })
+    .map_err(|e| Error::config("membership", format!("{e:?}")))?;
+    let n = 201;
+    let x: Vec<f64> = (0..n)
+        .map(|i| -1.0 + 2.0 * i as f64 / (n - 1) as f64)
+        .collect();
+    let m: Vec<_> = x.iter().map(|&v| flc.memberships(v)).collect();
+    let mut data = Vec::with_capacity(5 * n);
+    for (v, (neg, pos)) in x.iter().zip(&m) {
+        data.extend_from_slice(&[*v, neg.hi, neg.lo, pos.hi, pos.lo]);
+    }
+    let tag = format!("{alpha:.2}").replace('.', "_");
+    let cols: Vec<String> = ["x", "N_upper", "N_lower", "P_upper", "P_lower"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    output::write_csv(
+        &common.path(&format!("membership_alpha_{tag}.csv")),
+        &cols,
+        &data,
+    )?;
+    let col = |k: usize| -> Vec<f64> { data.chunks(5).map(|r| r[k]).collect() };
+    let plot = Plot {
+        title: format!("Input sets N and P (E and Ed), alpha = {alpha:.2}"),
+        x_label: "E or Ed (normalised)".into(),
+        y_label: "membership grade".into(),
+        series: vec![
+            Series::line("N upper", x.clone(), col(1)),
+            Series::line("N lower", x.clone(), col(2)),
+            Series::line("P upper", x.clone(), col(3)),
+            Series::line("P lower", x, col(4)),
+        ],
+        log_y: false,
+    };
+    let file = format!("fig8_membership_alpha_{tag}.svg");
+    output::write_atomic(&common.path(&file), plot.to_svg().as_bytes())?;
+    Ok(file)
+}
+
+/// A number for the report, "-" when not finite.
+fn num(x: f64, decimals: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.decimals$}")
+    } else {
+        "-".into()
+    }
+}
+
+/// The step-1 section of the report (Markdown): the rule, the chosen alpha and Ku beside the
+/// paper's, the margin, a table per alpha and the figures (`figures_prefix` + file name).
+pub fn report_section(result: &SweepResult, figures_prefix: &str) -> String {
+    let c = &result.config;
+    let mut s = String::new();
+    let _ = writeln!(s, "## Step 1: blurring degree and Ku (Fig. 8-11)\n");
+    let scan = format!(
+        "Ku_crit is the smallest Ku at which the loop (Ki = 0, Ka = Kp = Kd = 1) is not stable: \
+         the run fails, or its f2 exceeds {} times the reference f2 (that of the last run of the \
+         scan before the first jump). It is found by a {}-point log scan of Ku over [{}, {}] and a \
+         bisection in ln Ku to {} % in Ku.",
+        c.instability_ratio,
+        c.scan_points,
+        c.scan_bounds.0,
+        c.scan_bounds.1,
+        100.0 * c.bisection_tolerance
+    );
+    match c.ku_rule {
+        KuRule::Margin => {
+            let _ = writeln!(
+                s,
+                "Rule: Ku(alpha) = Ku_crit(alpha) / {}, a gain margin of {} ({:.0} dB). {scan} \
+                 Alpha runs from 0 to 1 in steps of {}; the chosen alpha has the least summed RMSE at its Ku.\n",
+                result.gain_margin,
+                result.gain_margin,
+                20.0 * result.gain_margin.log10(),
+                c.alpha_step
+            );
+        }
+        KuRule::Search => {
+            let _ = writeln!(
+                s,
+                "Rule (`--ku-rule search`): the Ku in [{}, {}] minimising the summed RMSE ({}-point \
+                 log grid, then Brent on ln Ku to {}). {scan} Alpha runs from 0 to 1 in steps of {}.\n",
+                c.ku_bounds.0,
+                c.ku_bounds.1,
+                GRID + 1,
+                c.ku_tolerance,
+                c.alpha_step
+            );
+        }
+    }
+    let best = result.best();
+    let _ = writeln!(
+        s,
+        "| | alpha | Ku | Ku_crit | summed RMSE (rad) |\n|---|---|---|---|---|"
+    );
+    let _ = writeln!(
+        s,
+        "| paper | {PAPER_ALPHA} | {PAPER_KU} | not given | not given |"
+    );
+    let _ = writeln!(
+        s,
+        "| ours | {:.2} | {:.1} | {} | {} |\n",
+        result.best_alpha,
+        result.best_ku,
+        best.and_then(|p| p.ku_crit)
+            .map_or("not found".to_string(), |k| format!("{k:.1}")),
+        num(result.best_rmse_sum, 5)
+    );
+    if result.best_alpha_on_bound {
+        let _ = writeln!(s, "The chosen alpha sits on a bound of [0, 1].\n");
+    }
+    let n = result.points.len();
+    let found: Vec<&SweepPoint> = result.points.iter().filter(|p| p.ku_crit_found).collect();
+    let stable_at_ku = result.points.iter().filter(|p| p.stable).count();
+    let unstable_at_2ku = found.iter().filter(|p| !p.stable_at_2ku).count();
+    let range = |v: &[f64]| {
+        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    };
+    let f2_2ku: Vec<f64> = found
+        .iter()
+        .map(|p| p.f2_at_2ku)
+        .filter(|x| x.is_finite())
+        .collect();
+    let (f2lo, f2hi) = range(&f2_2ku);
+    match c.ku_rule {
+        KuRule::Margin => {
+            let _ = writeln!(
+                s,
+                "Margin: the run at Ku is stable at {stable_at_ku} of {n} alphas; where Ku_crit was \
+                 found ({} of {n}), the run at 2 Ku = Ku_crit is not stable at {unstable_at_2ku}{}.\n",
+                found.len(),
+                if f2_2ku.is_empty() {
+                    String::new()
+                } else {
+                    format!(" (f2 there {} to {} N m)", num(f2lo, 1), num(f2hi, 1))
+                }
+            );
+        }
+        KuRule::Search => {
+            // The margin where the search found an interior optimum, not one on its bound.
+            let m: Vec<f64> = result
+                .points
+                .iter()
+                .filter(|p| p.ku_on_bound.is_none())
+                .filter_map(|p| p.margin)
+                .collect();
+            let (mlo, mhi) = range(&m);
+            let on_bound = result
+                .points
+                .iter()
+                .filter(|p| p.ku_on_bound.is_some())
+                .count();
+            let _ = writeln!(
+                s,
+                "Margin: the free search leaves Ku_crit / Ku between {} and {} at the {} alphas \
+                 where its optimum is inside [{}, {}] ({} at the chosen alpha): next to no gain \
+                 margin. At {on_bound} alphas its Ku sits on a bound. Where Ku_crit was found ({} \
+                 of {n}), the run at 2 Ku is not stable at {unstable_at_2ku}{}.\n",
+                num(mlo, 3),
+                num(mhi, 3),
+                m.len(),
+                c.ku_bounds.0,
+                c.ku_bounds.1,
+                best.and_then(|p| p.margin)
+                    .map_or("none".to_string(), |x| num(x, 3)),
+                found.len(),
+                if f2_2ku.is_empty() {
+                    String::new()
+                } else {
+                    format!(" (f2 there {} to {} N m)", num(f2lo, 1), num(f2hi, 1))
+                }
+            );
+        }
+    }
+    let none: Vec<String> = result
+        .points
+        .iter()
+        .filter(|p| !p.ku_crit_found)
+        .map(|p| format!("{:.2}", p.alpha))
+        .collect();
+    if !none.is_empty() {
+        let _ = writeln!(
+            s,
+            "No Ku_crit below {} at alpha {}: the loop stayed stable over the whole scan{}.\n",
+            c.scan_bounds.1,
+            none.join(", "),
+            if c.ku_rule == KuRule::Margin {
+                format!(", so Ku = {} / {}", c.scan_bounds.1, result.gain_margin)
+            } else {
+                String::new()
+            }
+        );
+    }
+    let lowest: Vec<String> = result
+        .points
+        .iter()
+        .filter(|p| p.ku_crit_found && p.ku_on_bound.as_deref() == Some("lower"))
+        .map(|p| format!("{:.2}", p.alpha))
+        .collect();
+    if c.ku_rule == KuRule::Margin && !lowest.is_empty() {
+        let _ = writeln!(
+            s,
+            "Not stable already at Ku = {} at alpha {}.\n",
+            c.scan_bounds.0,
+            lowest.join(", ")
+        );
+    }
+    let _ = writeln!(
+        s,
+        "| alpha | Ku_crit | Ku | Ku_crit / Ku | summed RMSE (rad) | f2 at Ku (N m) | f2 at 2 Ku (N m) |\n\
+         |---|---|---|---|---|---|---|"
+    );
+    for p in &result.points {
+        let _ = writeln!(
+            s,
+            "| {:.2} | {} | {:.1} | {} | {} | {} | {}{} |",
+            p.alpha,
+            p.ku_crit
+                .map_or(format!("none below {}", c.scan_bounds.1), |k| format!(
+                    "{k:.1}"
+                )),
+            p.ku,
+            p.margin.map_or("-".to_string(), |m| format!("{m:.3}")),
+            num(p.rmse_sum, 5),
+            num(p.f2, 3),
+            num(p.f2_at_2ku, 3),
+            if p.stable_at_2ku { "" } else { " (not stable)" }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nPer-alpha values, RMSE per joint and f1: `sweep.csv`, `sweep.json`. {} closed loops in {:.1} s.\n",
+        result.evaluations(),
+        result.wall_seconds
+    );
+    for f in &result.figures {
+        let _ = writeln!(s, "![{}]({figures_prefix}{})\n", f.caption, f.file);
+    }
+    s
 }
