@@ -10,6 +10,7 @@ use cosim::system::{Algorithm, Override, SystemConfig};
 use master::experiments::Common;
 use master::experiments::Evaluator;
 use master::experiments::baseline::{PidConfig, PidResult};
+use master::experiments::robustness::{self, RobustnessResult};
 use master::experiments::sweep::{KuRule, SweepConfig, SweepResult};
 use master::experiments::tune::{TuneConfig, TuneResult};
 use master::objectives::{self, ObjectiveColumns};
@@ -134,8 +135,26 @@ enum Command {
         #[arg(long)]
         ku_type1: Option<f64>,
     },
-    /// The whole paper with its settings: sweep, tune, baselines, and report.md with the
-    /// paper's tables and figures beside ours.
+    /// The robustness study (docs/model.md 3.7): the reported controllers (IT2 min f1, IT2
+    /// usable compromise, type-1 min f1, PSO PID) of a finished paper/tune/baseline folder, run
+    /// without re-tuning in each scenario (nominal, payload 0/2/3 kg, friction x2/x4, arms +5 %
+    /// and rods -5 %, sensor noise, one-step delay, 2 ms sampling).
+    Robustness {
+        #[command(flatten)]
+        run: RunArgs,
+        /// The folder with it2_summary.json, type1_summary.json, pid_summary.json (default:
+        /// --out).
+        #[arg(long, value_name = "DIR")]
+        from: Option<PathBuf>,
+        /// Only these scenarios (comma-separated ids: nominal, payload-0kg, payload-2kg,
+        /// payload-3kg, friction-x2, friction-x4, geometry, noise, delay, sampling-2ms); the
+        /// nominal one always runs.
+        #[arg(long, value_delimiter = ',')]
+        scenarios: Vec<String>,
+    },
+    /// The whole paper with its settings: sweep, step 2 at our alpha and Ku and at the paper's
+    /// (0.5, 44), baselines, the robustness study, and report.md with the paper's tables and
+    /// figures beside ours.
     Paper {
         #[command(flatten)]
         run: RunArgs,
@@ -621,6 +640,54 @@ fn baseline(
     Ok((pid, t))
 }
 
+/// `master robustness`: the controllers of `from` in the chosen scenarios.
+fn robustness_study(
+    e: &Evaluators,
+    controllers: &[robustness::Controller],
+    ids: &[String],
+    common: &Common,
+) -> Result<RobustnessResult> {
+    let base = e.0.system().config();
+    let scenarios = robustness::select(&robustness::scenarios(base), ids)?;
+    let r = robustness::run(base, controllers, &scenarios, common)?;
+    println!(
+        "robustness: {} controllers x {} scenarios, {} runs failed",
+        r.controllers.len(),
+        r.scenarios.len(),
+        r.rows.iter().filter(|x| !x.completed).count()
+    );
+    for d in &r.degradation {
+        let show = |v: Option<f64>| v.map_or("unbounded".to_string(), |v| format!("{v:.3}"));
+        println!(
+            "  {:<22} median f1 ratio {}, worst {} ({} of {} perturbed scenarios failed)",
+            d.controller,
+            show(d.median_ratio),
+            show(d.worst_ratio),
+            d.failed,
+            d.scenarios
+        );
+    }
+    println!("  verdict: {}", r.verdict);
+    println!("  wrote {}", common.path("robustness.csv").display());
+    Ok(r)
+}
+
+fn robustness_command(
+    e: &Evaluators,
+    from: Option<&Path>,
+    ids: &[String],
+    common: &Common,
+) -> Result<bool> {
+    let dir = from.unwrap_or(&common.out_dir);
+    let controllers = robustness::controllers_from(dir)?;
+    let r = robustness_study(e, &controllers, ids, common)?;
+    output::write_atomic(
+        &common.path("robustness.md"),
+        robustness::report_section(&r, "").as_bytes(),
+    )?;
+    Ok(true)
+}
+
 fn paper(
     e: &Evaluators,
     nsga: &NsgaArgs,
@@ -631,8 +698,24 @@ fn paper(
 ) -> Result<bool> {
     let start = std::time::Instant::now();
     let s = sweep(&e.0, alpha_step, common)?;
+    // Step 2 at our step-1 alpha and Ku, then at the paper's (docs/model.md 3.4).
     let t = tune(e, nsga, Some(s.best_alpha), Some(s.best_ku), false, common)?;
     if t.cancelled {
+        return Ok(false);
+    }
+    let cfg = TuneConfig {
+        label: "it2_paper".into(),
+        alpha: master::experiments::sweep::PAPER_ALPHA,
+        ku: master::experiments::sweep::PAPER_KU,
+        pop: nsga.pop,
+        generations: nsga.generations,
+        seed: nsga.seed,
+        resume: false,
+    };
+    let evaluator = if nsga.no_early_stop { &e.0 } else { &e.1 };
+    let t_paper = master::experiments::tune::run(evaluator, &cfg, common)?;
+    print_tune(&t_paper, common);
+    if t_paper.cancelled {
         return Ok(false);
     }
     let (pid, type1) = baseline(
@@ -647,8 +730,21 @@ fn paper(
         eprintln!("master: paper interrupted; report.md not written");
         return Ok(false);
     }
+    let controllers = robustness::controllers(Some(&t), Some(&type1), Some(&pid));
+    let rob = robustness_study(e, &controllers, &[], common)?;
     let wall = start.elapsed().as_secs_f64();
-    master::experiments::report::write(common, Some(&s), Some(&t), Some(&type1), Some(&pid), wall)?;
+    master::experiments::report::write(
+        common,
+        &master::experiments::report::ReportInputs {
+            sweep: Some(&s),
+            it2: Some(&t),
+            it2_paper: Some(&t_paper),
+            type1: Some(&type1),
+            pid: Some(&pid),
+            robustness: Some(&rob),
+            wall_seconds: wall,
+        },
+    )?;
     println!(
         "paper: done in {wall:.1} s; see {}",
         common.path("report.md").display()
@@ -799,6 +895,13 @@ fn main() -> ExitCode {
             ku_type1,
         } => with_pool(run, |e, c| {
             baseline(e, nsga, *pid_swarm, *pid_iterations, *ku_type1, c).map(|_| true)
+        }),
+        Command::Robustness {
+            run,
+            from,
+            scenarios,
+        } => with_pool(run, |e, c| {
+            robustness_command(e, from.as_deref(), scenarios, c)
         }),
         Command::Paper {
             run,

@@ -165,8 +165,27 @@ fn tune_writes_a_feasible_pareto_set_and_resume_equals_an_uninterrupted_run() {
     );
 }
 
+/// The files of the `![alt](file)` links of a Markdown text.
+fn image_links(md: &str) -> Vec<String> {
+    md.split("![")
+        .skip(1)
+        .filter_map(|rest| {
+            let (_, after) = rest.split_once("](")?;
+            after.split_once(')').map(|(f, _)| f.to_string())
+        })
+        .collect()
+}
+
+/// The y tick labels of an SVG plot (right-aligned texts left of the frame).
+fn y_ticks(svg: &str) -> Vec<String> {
+    svg.split("text-anchor=\"end\">")
+        .skip(1)
+        .filter_map(|t| t.split_once('<').map(|(v, _)| v.to_string()))
+        .collect()
+}
+
 #[test]
-fn baseline_and_paper_produce_their_files() {
+fn paper_writes_every_figure_inline_and_its_numbers_match_the_files() {
     let out = common::scratch("exp-paper");
     let stdout = master(
         &[
@@ -192,18 +211,147 @@ fn baseline_and_paper_produce_their_files() {
     let type1 = json(&out.join("type1_summary.json"));
     assert_eq!(type1["config"]["alpha"], 0.0);
     assert!(!type1["pareto"].as_array().unwrap().is_empty());
+    // Step 2 twice: at step 1's alpha and Ku, and at the paper's (0.5, 44).
+    let sweep = json(&out.join("sweep.json"));
+    let it2 = json(&out.join("it2_summary.json"));
+    assert_eq!(it2["config"]["alpha"], sweep["best_alpha"]);
+    assert_eq!(it2["config"]["ku"], sweep["best_ku"]);
+    let it2_paper = json(&out.join("it2_paper_summary.json"));
+    assert_eq!(it2_paper["config"]["alpha"], 0.5);
+    assert_eq!(it2_paper["config"]["ku"], 44.0);
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     for needle in [
         "Step 1",
-        "Step 2",
+        "Step 2 at our step-1 alpha and Ku",
+        "Step 2 at the paper's alpha = 0.5, Ku = 44",
         "paper min f1",
         "ours min f1",
+        "Usable points",
         "PSO-tuned PID",
         "type-1",
+        "Robustness",
+        "**Verdict.**",
     ] {
         assert!(report.contains(needle), "report.md lacks {needle}");
     }
     assert_eq!(csv_rows(&out.join("pid_response.csv")).len(), 4001);
+    // Every linked figure exists and is an SVG with plotted elements; the ones the report must
+    // show are among them.
+    let links = image_links(&report);
+    for f in &links {
+        assert!(!f.contains('/'), "{f} is not beside report.md");
+        let svg = std::fs::read_to_string(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(
+            svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{f}"
+        );
+        let marks = svg.matches("<polyline").count()
+            + svg.matches("<circle").count()
+            + svg.matches("<rect").count().saturating_sub(2);
+        assert!(marks > 0, "{f} has nothing plotted");
+    }
+    let mut required = vec![
+        "fig9_rmse_vs_alpha.svg".to_string(),
+        "pid_errors.svg".into(),
+        "pid_torques.svg".into(),
+        "robustness_f1_ratio.svg".into(),
+    ];
+    for label in ["it2", "it2_paper", "type1"] {
+        required.push(format!("{label}_fig13_pareto.svg"));
+        for name in ["min_f1", "min_f2"] {
+            required.push(format!("{label}_{name}_errors.svg"));
+            required.push(format!("{label}_{name}_torques.svg"));
+        }
+    }
+    for f in &required {
+        assert!(links.contains(f), "report.md does not show {f}");
+    }
+    for label in ["it2", "it2_paper", "type1"] {
+        let t = json(&out.join(format!("{label}_summary.json")));
+        let pareto = t["pareto"].as_array().unwrap();
+        let usable: Vec<&serde_json::Value> = pareto
+            .iter()
+            .filter(|p| p["max_abs_error"].as_f64().unwrap() <= 0.017453292519943295)
+            .collect();
+        assert_eq!(t["usable"].as_u64().unwrap() as usize, usable.len());
+        assert!(
+            report.contains(&format!("{} of {}", usable.len(), pareto.len())),
+            "{label}: usable share not in the report"
+        );
+        // The compromise is a usable Pareto point, or there is none when none is usable.
+        let c = &t["compromise"];
+        if usable.is_empty() {
+            assert!(c.is_null(), "{label}: a compromise without usable points");
+        } else {
+            assert!(
+                usable.contains(&c),
+                "{label}: the compromise is not usable: {c}"
+            );
+        }
+        // The three responses share their y axes.
+        let names: Vec<&str> = ["min_f1", "min_f2", "compromise"]
+            .into_iter()
+            .filter(|n| out.join(format!("{label}_{n}_errors.svg")).is_file())
+            .collect();
+        for kind in ["errors", "torques"] {
+            let ticks: Vec<Vec<String>> = names
+                .iter()
+                .map(|n| {
+                    y_ticks(
+                        &std::fs::read_to_string(out.join(format!("{label}_{n}_{kind}.svg")))
+                            .unwrap(),
+                    )
+                })
+                .collect();
+            assert!(
+                ticks.windows(2).all(|w| w[0] == w[1]),
+                "{label} {kind}: {ticks:?}"
+            );
+        }
+        // Table 2: our min f1 as in the summary.
+        let m = &t["min_f1"];
+        let row = format!(
+            "| ours min f1 | {:.4} | {:.4} | {:.4} | {:.4} | {:.4} | {:.4} |",
+            m["kp"].as_f64().unwrap(),
+            m["kd"].as_f64().unwrap(),
+            m["ki"].as_f64().unwrap(),
+            m["ka"].as_f64().unwrap(),
+            m["f1"].as_f64().unwrap(),
+            m["f2"].as_f64().unwrap()
+        );
+        assert!(report.contains(&row), "{label}: {row} not in the report");
+    }
+    // The robustness table: one row per controller and scenario, numbers as in the CSV.
+    let rob = json(&out.join("robustness.json"));
+    let controllers = rob["controllers"].as_array().unwrap().len();
+    let scenarios = rob["scenarios"].as_array().unwrap();
+    assert_eq!(scenarios.len(), 10);
+    assert!(controllers >= 3, "{controllers} controllers");
+    let csv = std::fs::read_to_string(out.join("robustness.csv")).unwrap();
+    let lines: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(lines.len(), controllers * scenarios.len());
+    for sc in scenarios {
+        let (id, name) = (sc["id"].as_str().unwrap(), sc["name"].as_str().unwrap());
+        let rows: Vec<&Vec<&str>> = lines.iter().filter(|l| l[0] == id).collect();
+        assert_eq!(rows.len(), controllers, "{id}");
+        for l in rows {
+            let prefix = format!("| {name} | {} | ", l[1]);
+            let line = report
+                .lines()
+                .find(|x| x.starts_with(&prefix))
+                .unwrap_or_else(|| panic!("no report row {prefix}"));
+            if l[2] == "true" {
+                let f1: f64 = l[3].parse().unwrap();
+                assert!(line.contains(&format!("| {f1:.4} |")), "{line} vs {f1}");
+            } else {
+                assert!(line.contains("**failed**") && l[3].is_empty(), "{line}");
+            }
+        }
+    }
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! The baselines (paper Sec. 5, Fig. 16): a per-joint PID, tau = Kp e + Ki integral(e) + Kd ed,
-//! tuned by particle swarm optimisation on f1 alone (SPEC search box Kp in [0, 5000],
+//! tuned by particle swarm optimisation on f1 alone (docs/model.md 3.6: search box Kp in [0, 5000],
 //! Ki in [0, 20000], Kd in [0, 200], widened once if the optimum sits on an upper bound); and
 //! the type-1 FLC (alpha = 0), tuned by the same NSGA-II as the IT2 controller (see
 //! [`super::tune`], run with label "type1").
@@ -48,6 +48,9 @@ pub struct PidResult {
     pub f1: f64,
     /// f2 of the best gains.
     pub f2: f64,
+    /// Largest |e_i,k| of the best gains (rad); `None` in files written before it was recorded.
+    #[serde(default)]
+    pub max_abs_error: Option<f64>,
     /// Which gains sit on a bound of the last box ("Kp upper", ...).
     pub on_bound: Vec<String>,
     /// Whether the box was widened.
@@ -149,6 +152,11 @@ pub fn pid(e: &Evaluator, cfg: &PidConfig, common: &Common) -> Result<PidResult>
             gains,
             f1: o.f1,
             f2: o.f2,
+            max_abs_error: Some(crate::objectives::max_error_after(
+                &run,
+                &cols,
+                f64::NEG_INFINITY,
+            )),
             on_bound,
             widened,
             evaluations,

@@ -23,6 +23,8 @@ pub struct Outcome {
     pub failure: Option<String>,
     /// Share of the communication points simulated, in [0, 1].
     pub fraction: f64,
+    /// Largest |e_i,k| over the joints and the rows simulated (rad; docs/model.md 3.5).
+    pub max_abs_error: f64,
 }
 
 /// Counts of what happened, for progress reports and benchmarks.
@@ -136,10 +138,12 @@ impl Evaluator {
                     stopped_early: false,
                     failure: Some(e.to_string()),
                     fraction: 0.0,
+                    max_abs_error: f64::INFINITY,
                 };
             }
         };
         let objectives = objectives::compute(&run, &c);
+        let max_abs_error = objectives::max_error_after(&run, &c, f64::NEG_INFINITY);
         self.counters
             .steps
             .fetch_add(run.n_rows(), Ordering::Relaxed);
@@ -155,6 +159,7 @@ impl Evaluator {
             stopped_early: run.stopped_by_observer,
             failure: run.error.as_ref().map(|e| e.to_string()),
             fraction: run.n_rows() as f64 / total_rows as f64,
+            max_abs_error,
         }
     }
 }

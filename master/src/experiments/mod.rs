@@ -1,14 +1,17 @@
-//! The paper's method (SPEC 3), each step a subcommand of `master` writing CSV/JSON and SVG
-//! figures into an output folder:
-//! - [`sweep`]: step 1, the blurring degree alpha from 0 to 1, Ku for each by a bounded 1-D
-//!   search (log scale) on the summed RMSE; control surfaces;
-//! - [`tune`]: step 2, NSGA-II over [Kp, Kd, Ki, Ka] with f1 <= 10, f2 <= 20;
+//! The paper's method (docs/model.md 3), each step a subcommand of `master` writing CSV/JSON
+//! and SVG figures into an output folder:
+//! - [`sweep`]: step 1, the blurring degree alpha from 0 to 1 and Ku for each (docs/model.md
+//!   3.3); control surfaces;
+//! - [`tune`]: step 2, NSGA-II over [Kp, Kd, Ki, Ka] with f1 <= 10, f2 <= 20; usable points
+//!   and the compromise among them (3.4, 3.5);
 //! - [`baseline`]: the PSO-tuned PID on f1, and the type-1 FLC (alpha = 0) tuned by NSGA-II;
+//! - [`robustness`]: the reported controllers in the scenarios of 3.7, without re-tuning;
 //! - [`report`]: the paper's tables and figures beside ours.
 
 pub mod baseline;
 pub mod evaluator;
 pub mod report;
+pub mod robustness;
 pub mod sweep;
 pub mod tune;
 

@@ -4,8 +4,9 @@ use std::fmt::Write as _;
 
 use super::Common;
 use super::baseline::PidResult;
+use super::robustness::RobustnessResult;
 use super::sweep::SweepResult;
-use super::tune::{ParetoPoint, TuneResult};
+use super::tune::{ParetoPoint, TuneResult, USABLE_MAX_ERROR};
 use crate::error::Result;
 use crate::output;
 use crate::report::plot::{Plot, Series};
@@ -33,13 +34,8 @@ pub const PAPER_MIN_F2: [f64; 6] = PAPER_TABLE1[1];
 /// The compromise of the paper's text (Kp, Kd, Ki, Ka).
 pub const PAPER_COMPROMISE: [f64; 4] = [10.0184, 0.3242, 0.1838, 0.6394];
 
-/// Error and torque figures of one run (like Fig. 14-17).
-pub fn response_figures(
-    common: &Common,
-    file_tag: &str,
-    title: &str,
-    run: &RunResult,
-) -> Result<()> {
+/// The error and torque plots of one run (like Fig. 14-17).
+fn response_plots(title: &str, run: &RunResult) -> (Plot, Plot) {
     let col = |n: &str| run.column(n).unwrap_or_default();
     let t = col("time");
     let mut errors = Plot {
@@ -66,14 +62,45 @@ pub fn response_figures(
             col(&format!("tau_{i}")),
         ));
     }
-    output::write_atomic(
-        &common.path(&format!("{file_tag}_errors.svg")),
-        errors.to_svg().as_bytes(),
-    )?;
-    output::write_atomic(
-        &common.path(&format!("{file_tag}_torques.svg")),
-        torques.to_svg().as_bytes(),
-    )
+    (errors, torques)
+}
+
+/// Error and torque figures of one run (like Fig. 14-17): `<file_tag>_errors.svg` and
+/// `<file_tag>_torques.svg`.
+pub fn response_figures(
+    common: &Common,
+    file_tag: &str,
+    title: &str,
+    run: &RunResult,
+) -> Result<()> {
+    response_figures_shared(common, &[(file_tag.to_string(), title.to_string(), run)])
+}
+
+/// Error and torque figures of several runs `(file_tag, title, run)`, the error plots on one
+/// shared y range and the torque plots on another, so that they compare at a glance.
+pub fn response_figures_shared(
+    common: &Common,
+    runs: &[(String, String, &RunResult)],
+) -> Result<()> {
+    let plots: Vec<(Plot, Plot)> = runs
+        .iter()
+        .map(|(_, title, run)| response_plots(title, run))
+        .collect();
+    let errors: Vec<&Plot> = plots.iter().map(|p| &p.0).collect();
+    let torques: Vec<&Plot> = plots.iter().map(|p| &p.1).collect();
+    let (e0, e1) = Plot::shared_y_range(&errors);
+    let (t0, t1) = Plot::shared_y_range(&torques);
+    for ((tag, _, _), (errors, torques)) in runs.iter().zip(&plots) {
+        output::write_atomic(
+            &common.path(&format!("{tag}_errors.svg")),
+            errors.to_svg_with_y_range(e0, e1).as_bytes(),
+        )?;
+        output::write_atomic(
+            &common.path(&format!("{tag}_torques.svg")),
+            torques.to_svg_with_y_range(t0, t1).as_bytes(),
+        )?;
+    }
+    Ok(())
 }
 
 fn row(p: &ParetoPoint) -> String {
@@ -90,194 +117,273 @@ fn paper_row(p: &[f64]) -> String {
         .join(" | ")
 }
 
-/// Writes report.md: the paper's numbers and ours side by side.
-pub fn write(
-    common: &Common,
-    sweep: Option<&SweepResult>,
-    it2: Option<&TuneResult>,
-    type1: Option<&TuneResult>,
-    pid: Option<&PidResult>,
-    wall_seconds: f64,
-) -> Result<()> {
+fn max_error(p: &ParetoPoint) -> String {
+    p.max_abs_error.map_or("-".into(), |m| format!("{m:.5}"))
+}
+
+/// An inline image link to `file` beside report.md, if the file exists.
+fn image(s: &mut String, common: &Common, file: &str, alt: &str) {
+    if common.path(file).is_file() {
+        let _ = writeln!(s, "![{alt}]({file})\n");
+    }
+}
+
+/// What the report is made of (each part optional).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ReportInputs<'a> {
+    /// Step 1.
+    pub sweep: Option<&'a SweepResult>,
+    /// Step 2 at step 1's alpha and Ku (label "it2").
+    pub it2: Option<&'a TuneResult>,
+    /// Step 2 at the paper's alpha 0.5, Ku 44 (label "it2_paper").
+    pub it2_paper: Option<&'a TuneResult>,
+    /// The type-1 FLC baseline.
+    pub type1: Option<&'a TuneResult>,
+    /// The PSO-tuned PID baseline.
+    pub pid: Option<&'a PidResult>,
+    /// The robustness study.
+    pub robustness: Option<&'a RobustnessResult>,
+    /// Wall time of the run (s).
+    pub wall_seconds: f64,
+}
+
+/// A tuning's section: Table 1 (the Pareto set), Table 2 beside the paper's, the usable share,
+/// the front and the responses of min f1, min f2 and the usable compromise.
+fn tune_section(s: &mut String, common: &Common, t: &TuneResult, heading: &str, paper: bool) {
+    let label = &t.config.label;
+    let n = t.pareto.len();
+    let _ = writeln!(
+        s,
+        "## {heading}\n\nalpha = {}, Ku = {:.4}, population {}, generations {}, seed {}; {} closed loops \
+         ({} stopped early at f1 > 10, {} failed){}. The feasible Pareto set has {n} points \
+         (`{label}_pareto.csv`).\n",
+        t.config.alpha,
+        t.config.ku,
+        t.config.pop,
+        t.config.generations,
+        t.config.seed,
+        t.evaluations,
+        t.early_stops,
+        t.failures,
+        if t.cancelled {
+            "; cancelled (Ctrl-C) before the last generation"
+        } else {
+            ""
+        }
+    );
+    let share = if n > 0 {
+        100.0 * t.usable as f64 / n as f64
+    } else {
+        0.0
+    };
+    let _ = writeln!(
+        s,
+        "**Usable points** (largest joint error <= 1 deg = {USABLE_MAX_ERROR} rad, from one full run of each \
+         Pareto point after the tuning): {} of {n} ({share:.1} %).\n",
+        t.usable
+    );
+    image(
+        s,
+        common,
+        &format!("{label}_fig13_pareto.svg"),
+        &format!("Fig. 13: Pareto front ({label})"),
+    );
+    if paper {
+        let _ = writeln!(
+            s,
+            "Table 2 and the compromise beside the paper's:\n\n| | Kp | Kd | Ki | Ka | f1 | f2 | max abs(e) (rad) |\n|---|---|---|---|---|---|---|---|"
+        );
+        let _ = writeln!(s, "| paper min f1 | {} | - |", paper_row(&PAPER_MIN_F1));
+    } else {
+        let _ = writeln!(
+            s,
+            "| | Kp | Kd | Ki | Ka | f1 | f2 | max abs(e) (rad) |\n|---|---|---|---|---|---|---|---|"
+        );
+    }
+    if let Some(p) = &t.min_f1 {
+        let _ = writeln!(s, "| ours min f1 | {} | {} |", row(p), max_error(p));
+    }
+    if paper {
+        let _ = writeln!(s, "| paper min f2 | {} | - |", paper_row(&PAPER_MIN_F2));
+    }
+    if let Some(p) = &t.min_f2 {
+        let _ = writeln!(s, "| ours min f2 | {} | {} |", row(p), max_error(p));
+    }
+    if paper {
+        let _ = writeln!(
+            s,
+            "| paper compromise (by hand) | {} | - | - | - |",
+            paper_row(&PAPER_COMPROMISE)
+        );
+    }
+    match &t.compromise {
+        Some(p) => {
+            let _ = writeln!(
+                s,
+                "| ours compromise (usable, nearest the ideal point) | {} | {} |",
+                row(p),
+                max_error(p)
+            );
+        }
+        None => {
+            let _ = writeln!(
+                s,
+                "| ours compromise | no usable point | - | - | - | - | - | - |"
+            );
+        }
+    }
+    s.push('\n');
+    if t.compromise.is_none() {
+        let _ = writeln!(
+            s,
+            "No Pareto point is usable, so there is no compromise to show.\n"
+        );
+    }
+    if let (Some(a), Some(b)) = (&t.min_f1, &t.min_f2) {
+        let _ = writeln!(
+            s,
+            "Ranges over our Pareto set: f1 {:.4} to {:.4}, f2 {:.4} to {:.4} (the paper's Table 1 rows: \
+             f1 0.2673 to 4.5401, f2 11.6663 to 11.9733).\n",
+            a.f1, b.f1, b.f2, a.f2
+        );
+    }
+    if paper {
+        let _ = writeln!(
+            s,
+            "Table 1, the rows the paper prints (solutions 1-5 and 196-200 of 200):\n\n| paper | Kp | Kd | Ki | Ka | f1 | f2 |\n|---|---|---|---|---|---|---|"
+        );
+        for (i, p) in PAPER_TABLE1.iter().enumerate() {
+            let no = if i < 5 { i + 1 } else { 196 + i - 5 };
+            let _ = writeln!(s, "| {no} | {} |", paper_row(p));
+        }
+        s.push('\n');
+    }
+    let _ = writeln!(
+        s,
+        "<details><summary>Table 1, ours: the whole Pareto set ({n} points, by f1)</summary>\n\n\
+         | # | Kp | Kd | Ki | Ka | f1 | f2 | max abs(e) (rad) | usable |\n|---|---|---|---|---|---|---|---|---|"
+    );
+    for (i, p) in t.pareto.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} |",
+            i + 1,
+            row(p),
+            max_error(p),
+            if p.usable() { "yes" } else { "no" }
+        );
+    }
+    let _ = writeln!(s, "\n</details>\n");
+    if !t.responses.is_empty() {
+        let _ = writeln!(
+            s,
+            "How these gains behave (full runs): largest joint error, lowest platform z (the \
+             trajectory keeps z in [-0.7019, -0.6519] m), largest torque, gains on a bound of \
+             the search box.\n\n| gains | max abs(e) (rad) | min z (m) | max abs(tau) (N m) | on a bound |\n|---|---|---|---|---|"
+        );
+        for r in &t.responses {
+            let _ = writeln!(
+                s,
+                "| {} | {:.5} | {:.4} | {:.1} | {} |",
+                r.name,
+                r.max_abs_error,
+                r.z_min,
+                r.max_abs_torque,
+                if r.gains_on_bound.is_empty() {
+                    "-".to_string()
+                } else {
+                    r.gains_on_bound.join(", ")
+                }
+            );
+        }
+        s.push('\n');
+        let _ = writeln!(
+            s,
+            "Errors and torques (Fig. 14, 15, 17), the three on shared axes:\n"
+        );
+        for r in &t.responses {
+            image(
+                s,
+                common,
+                &format!("{label}_{}_errors.svg", r.name),
+                &format!("errors, {label} {}", r.name),
+            );
+            image(
+                s,
+                common,
+                &format!("{label}_{}_torques.svg", r.name),
+                &format!("torques, {label} {}", r.name),
+            );
+        }
+    }
+    if let Some(hv) = t.hypervolume.last() {
+        let _ = writeln!(
+            s,
+            "Hypervolume of the final feasible front (reference point f1 = 10, f2 = 20): {hv:.4}.\n"
+        );
+    }
+    image(
+        s,
+        common,
+        &format!("{label}_hypervolume.svg"),
+        &format!("hypervolume per generation ({label})"),
+    );
+}
+
+/// Writes report.md: the paper's numbers and ours side by side, the figures inline.
+pub fn write(common: &Common, r: &ReportInputs) -> Result<()> {
     let mut s = String::new();
     let _ = writeln!(s, "# The paper beside ours\n");
     let _ = writeln!(
         s,
-        "Lu & Liu (2016), PID-type IT2 FLC for a Delta robot, reproduced by co-simulation of two FMI 2.0 FMUs. \
-         Our plant is SPEC 2.2's lumped-mass model, not the authors' HIT robot, so the numbers differ; \
-         the method is the paper's. Wall time of this run: {wall_seconds:.1} s.\n"
+        "Lu & Liu (2016), PID-type IT2 FLC for a Delta robot, reproduced by co-simulation of three FMI 2.0 FMUs \
+         (controller, plant, trajectory; docs/model.md 4.4). Our plant is the lumped-mass model of docs/model.md 2, \
+         not the authors' robot, so the numbers differ; the method is the paper's. Wall time of this run: {:.1} s.\n",
+        r.wall_seconds
     );
-    if let Some(sw) = sweep {
-        let _ = writeln!(s, "## Step 1: blurring degree and Ku (Fig. 9, 11)\n");
-        let _ = writeln!(s, "| | alpha | Ku | summed RMSE (rad) |\n|---|---|---|---|");
-        let _ = writeln!(s, "| paper | 0.5 | 44 | not given |");
-        let _ = writeln!(
-            s,
-            "| ours | {:.2} | {:.3} | {:.5} |\n",
-            sw.best_alpha, sw.best_ku, sw.best_rmse_sum
-        );
-        if sw.best_alpha_on_bound {
-            let _ = writeln!(s, "Our best alpha sits on a bound of [0, 1].\n");
-        }
-        let on_bound: Vec<String> = sw
-            .points
-            .iter()
-            .filter_map(|p| {
-                p.ku_on_bound
-                    .as_ref()
-                    .map(|b| format!("alpha {:.2} ({b})", p.alpha))
-            })
-            .collect();
-        if !on_bound.is_empty() {
-            let _ = writeln!(
-                s,
-                "Ku sits on a bound of [1, 1000] at: {}.\n",
-                on_bound.join(", ")
-            );
-        }
-        let _ = writeln!(
-            s,
-            "The summed RMSE falls with Ku up to the edge of what the 1 ms sampling can take: near the \
-             chosen Ku the torque already alternates from sample to sample at times, and a few per cent \
-             more Ku makes the loop oscillate (f2 grows from about 12 to about 100 N m). The optimum over \
-             alpha is flat (0.1 % between 0.45 and 0.55). Step 2 inherits a Ku without margin.\n"
-        );
-        let _ = writeln!(
-            s,
-            "Without integral action (Ki = 0 in step 1) gravity leaves a steady error, so our RMSE and Ku are larger \
-             than the paper's would be. Per-alpha values: `sweep.csv`, figure `fig9_rmse_vs_alpha.svg`; control \
-             surfaces `fig11_surface_alpha_*.svg`.\n"
-        );
-        let _ = writeln!(
-            s,
-            "| alpha | Ku | RMSE 1 | RMSE 2 | RMSE 3 |\n|---|---|---|---|---|"
-        );
-        for p in &sw.points {
-            let _ = writeln!(
-                s,
-                "| {:.2} | {:.3} | {:.5} | {:.5} | {:.5} |",
-                p.alpha, p.ku, p.rmse[0], p.rmse[1], p.rmse[2]
-            );
-        }
+    if let Some(sw) = r.sweep {
+        s.push_str(&super::sweep::report_section(sw, ""));
         s.push('\n');
     }
-    if let Some(t) = it2 {
-        let _ = writeln!(
-            s,
-            "## Step 2: NSGA-II tuning of [Kp, Kd, Ki, Ka] (Tables 1-2, Fig. 13-15, 17)\n\nalpha = {}, Ku = {:.4}, \
-             population {}, generations {}, seed {}; {} closed loops ({} stopped early at f1 > 10, {} failed). \
-             Our feasible Pareto set has {} points (`it2_pareto.csv`, `it2_fig13_pareto.svg`).\n",
-            t.config.alpha,
-            t.config.ku,
-            t.config.pop,
-            t.config.generations,
-            t.config.seed,
-            t.evaluations,
-            t.early_stops,
-            t.failures,
-            t.pareto.len()
+    if let Some(t) = r.it2 {
+        tune_section(
+            &mut s,
+            common,
+            t,
+            "Step 2 at our step-1 alpha and Ku: NSGA-II over [Kp, Kd, Ki, Ka] (Tables 1-2, Fig. 13-15, 17)",
+            true,
         );
-        let _ = writeln!(
-            s,
-            "| | Kp | Kd | Ki | Ka | f1 | f2 |\n|---|---|---|---|---|---|---|"
-        );
-        let _ = writeln!(s, "| paper min f1 | {} |", paper_row(&PAPER_MIN_F1));
-        if let Some(p) = &t.min_f1 {
-            let _ = writeln!(s, "| ours min f1 | {} |", row(p));
-        }
-        let _ = writeln!(s, "| paper min f2 | {} |", paper_row(&PAPER_MIN_F2));
-        if let Some(p) = &t.min_f2 {
-            let _ = writeln!(s, "| ours min f2 | {} |", row(p));
-        }
-        let _ = writeln!(
-            s,
-            "| paper compromise | {} | - | - |",
-            paper_row(&PAPER_COMPROMISE)
-        );
-        if let Some(p) = &t.compromise {
-            let _ = writeln!(
-                s,
-                "| ours compromise (nearest the ideal point) | {} |",
-                row(p)
-            );
-        }
-        s.push('\n');
-        let _ = writeln!(
-            s,
-            "Ranges over the Pareto set: paper f1 0.2673 to 4.5401, f2 11.6663 to 11.9733."
-        );
-        if let (Some(a), Some(b)) = (&t.min_f1, &t.min_f2) {
-            let _ = writeln!(
-                s,
-                "Ours: f1 {:.4} to {:.4}, f2 {:.4} to {:.4}.\n",
-                a.f1, b.f1, b.f2, a.f2
-            );
-        }
-        if !t.responses.is_empty() {
-            let _ = writeln!(
-                s,
-                "How these gains behave (full runs): largest joint error, lowest platform z (the \
-                 trajectory keeps z in [-0.7019, -0.6519] m), largest torque, gains on a bound of \
-                 the search box.\n\n| gains | max abs(e) (rad) | min z (m) | max abs(tau) (N m) | on a bound |\n|---|---|---|---|---|"
-            );
-            for r in &t.responses {
-                let _ = writeln!(
-                    s,
-                    "| {} | {:.4} | {:.4} | {:.1} | {} |",
-                    r.name,
-                    r.max_abs_error,
-                    r.z_min,
-                    r.max_abs_torque,
-                    if r.gains_on_bound.is_empty() {
-                        "-".to_string()
-                    } else {
-                        r.gains_on_bound.join(", ")
-                    }
-                );
-            }
-            s.push('\n');
-            let _ = writeln!(
-                s,
-                "f1 <= 10 admits controllers that let the arms sag far below the trajectory on this \
-                 plant: judge the low-f2 end of the front by its errors, not by f2 alone.\n"
-            );
-        }
-        if let Some(hv) = t.hypervolume.last() {
-            let _ = writeln!(
-                s,
-                "Hypervolume of the final feasible front (reference point f1 = 10, f2 = 20): {hv:.4}.\n"
-            );
-        }
     }
-    if let Some(t) = type1 {
-        let _ = writeln!(
-            s,
-            "## Baseline: type-1 FLC (alpha = 0), same NSGA-II\n\nKu = {:.4} (step 1 at alpha = 0).\n",
-            t.config.ku
+    if let Some(t) = r.it2_paper {
+        tune_section(
+            &mut s,
+            common,
+            t,
+            "Step 2 at the paper's alpha = 0.5, Ku = 44 (Tables 1-2 on equal terms)",
+            true,
         );
-        let _ = writeln!(
-            s,
-            "| | Kp | Kd | Ki | Ka | f1 | f2 |\n|---|---|---|---|---|---|---|"
-        );
-        if let Some(p) = &t.min_f1 {
-            let _ = writeln!(s, "| type-1 min f1 | {} |", row(p));
-        }
-        if let Some(p) = &t.min_f2 {
-            let _ = writeln!(s, "| type-1 min f2 | {} |", row(p));
-        }
-        s.push('\n');
     }
-    if let Some(p) = pid {
+    if let Some(t) = r.type1 {
+        tune_section(
+            &mut s,
+            common,
+            t,
+            "Baseline: type-1 FLC (alpha = 0, Ku from step 1), same NSGA-II",
+            false,
+        );
+    }
+    if let Some(p) = r.pid {
         let _ = writeln!(
             s,
-            "## Baseline: PSO-tuned PID on f1 (Fig. 16)\n\nKp = {:.3}, Ki = {:.3}, Kd = {:.4}: f1 = {:.4}, f2 = {:.4} \
-             ({} closed loops; box Kp <= {}, Ki <= {}, Kd <= {}{}). The paper reports that the IT2 FLC tracks much \
-             better than the optimised PID at slightly larger torque.\n",
+            "## Baseline: PSO-tuned PID on f1 (Fig. 16)\n\nKp = {:.3}, Ki = {:.3}, Kd = {:.4}: f1 = {:.4}, f2 = {:.4}, \
+             max abs(e) = {} rad ({} closed loops; box Kp <= {}, Ki <= {}, Kd <= {}{}). The paper reports that the \
+             optimised PID tracks worse than the IT2 FLC, with slightly less torque.\n",
             p.gains[0],
             p.gains[1],
             p.gains[2],
             p.f1,
             p.f2,
+            p.max_abs_error.map_or("-".into(), |m| format!("{m:.5}")),
             p.evaluations,
             p.config.upper[0],
             p.config.upper[1],
@@ -295,6 +401,42 @@ pub fn write(
                 p.on_bound.join(", ")
             );
         }
+        image(&mut s, common, "pid_errors.svg", "errors, PSO PID");
+        image(&mut s, common, "pid_torques.svg", "torques, PSO PID");
+    }
+    // The controllers side by side at nominal conditions.
+    let mut beside: Vec<(String, f64, f64, Option<f64>)> = Vec::new();
+    for (name, t) in [
+        ("IT2", r.it2),
+        ("IT2 at the paper's alpha, Ku", r.it2_paper),
+        ("type-1", r.type1),
+    ] {
+        let Some(t) = t else { continue };
+        for (what, p) in [("min f1", &t.min_f1), ("usable compromise", &t.compromise)] {
+            if let Some(p) = p {
+                beside.push((format!("{name} {what}"), p.f1, p.f2, p.max_abs_error));
+            }
+        }
+    }
+    if let Some(p) = r.pid {
+        beside.push(("PSO PID".into(), p.f1, p.f2, p.max_abs_error));
+    }
+    if beside.len() > 1 {
+        let _ = writeln!(
+            s,
+            "## The controllers side by side (nominal plant)\n\n| controller | f1 (rad s^2) | f2 (N m) | max abs(e) (rad) |\n|---|---|---|---|"
+        );
+        for (name, f1, f2, m) in &beside {
+            let _ = writeln!(
+                s,
+                "| {name} | {f1:.4} | {f2:.4} | {} |",
+                m.map_or("-".into(), |m| format!("{m:.5}"))
+            );
+        }
+        s.push('\n');
+    }
+    if let Some(rob) = r.robustness {
+        s.push_str(&super::robustness::report_section(rob, ""));
     }
     output::write_atomic(&common.path("report.md"), s.as_bytes())
 }

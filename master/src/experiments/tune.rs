@@ -10,6 +10,7 @@
 
 use std::path::PathBuf;
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::{Common, ControllerHandles, Evaluator, write_response};
@@ -17,10 +18,12 @@ use crate::error::{Error, Result};
 use crate::output;
 use crate::report::plot::{Plot, Series};
 
-/// The SPEC 3 bounds of x = [Kp, Kd, Ki, Ka].
+/// The bounds of x = [Kp, Kd, Ki, Ka] (docs/model.md 3.4).
 pub const BOUNDS: ([f64; 4], [f64; 4]) = ([10.0, 0.0, 0.0, 0.0], [70.0, 5.0, 5.0, 5.0]);
 /// Constraint limits f1 <= 10, f2 <= 20.
 pub const LIMITS: [f64; 2] = [10.0, 20.0];
+/// A Pareto point is usable when its largest joint error is at most 1 deg (docs/model.md 3.5).
+pub const USABLE_MAX_ERROR: f64 = std::f64::consts::PI / 180.0;
 
 /// Tuning settings.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -84,12 +87,21 @@ pub struct ParetoPoint {
     pub f1: f64,
     /// mean |tau| summed
     pub f2: f64,
+    /// Largest |e_i,k| over the joints and the run (rad), from a full run after the tuning;
+    /// `None` in files written before it was recorded.
+    #[serde(default)]
+    pub max_abs_error: Option<f64>,
 }
 
 impl ParetoPoint {
     /// x = [Kp, Kd, Ki, Ka].
     pub fn x(&self) -> [f64; 4] {
         [self.kp, self.kd, self.ki, self.ka]
+    }
+
+    /// Usable: largest joint error at most 1 deg (docs/model.md 3.5).
+    pub fn usable(&self) -> bool {
+        self.max_abs_error.is_some_and(|m| m <= USABLE_MAX_ERROR)
     }
 }
 
@@ -104,8 +116,12 @@ pub struct TuneResult {
     pub min_f1: Option<ParetoPoint>,
     /// Minimum f2 point.
     pub min_f2: Option<ParetoPoint>,
-    /// Compromise: the Pareto point nearest the ideal point in objectives scaled to [0, 1].
+    /// Compromise: the usable Pareto point nearest the ideal point, objectives scaled to [0, 1]
+    /// over the usable set; `None` when no point is usable (docs/model.md 3.5).
     pub compromise: Option<ParetoPoint>,
+    /// Pareto points that are usable (largest joint error <= 1 deg).
+    #[serde(default)]
+    pub usable: usize,
     /// Hypervolume of the feasible front per generation, reference point (10, 20).
     pub hypervolume: Vec<f64>,
     /// Closed loops simulated.
@@ -295,17 +311,29 @@ pub fn run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResul
             ka: i.x[3],
             f1: i.f[0],
             f2: i.f[1],
+            max_abs_error: None,
         })
         .collect();
     pareto.sort_by(|a, b| a.f1.total_cmp(&b.f1).then(a.f2.total_cmp(&b.f2)));
+    // The largest joint error of each Pareto point, from one full run after the tuning (the
+    // front is small, and a resumed run has no record of the runs before the interruption).
+    let errors: Vec<f64> = pareto
+        .par_iter()
+        .map(|p| e.evaluate(&h.fuzzy(cfg.alpha, cfg.ku, p.x())).max_abs_error)
+        .collect();
+    for (p, m) in pareto.iter_mut().zip(errors) {
+        p.max_abs_error = Some(m);
+    }
     let min_f1 = pareto.first().copied();
     let min_f2 = pareto.iter().copied().min_by(|a, b| a.f2.total_cmp(&b.f2));
-    let compromise = compromise_of(&pareto);
+    let usable: Vec<ParetoPoint> = pareto.iter().copied().filter(|p| p.usable()).collect();
+    let compromise = compromise_of(&usable);
     let out = TuneResult {
         config: cfg.clone(),
         min_f1,
         min_f2,
         compromise,
+        usable: usable.len(),
         hypervolume: result.state.hv_history.clone(),
         evaluations: result.state.evaluations,
         early_stops: load(&c.early_stops) - before.0,
@@ -324,7 +352,7 @@ pub fn run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResul
                 checkpoint.display()
             )
         } else {
-            "run `master baseline` again (it starts afresh)".to_string()
+            "run the command again (it starts afresh)".to_string()
         };
         eprintln!(
             "master: tuning ({}) interrupted after generation {}; {how}",
@@ -334,7 +362,8 @@ pub fn run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResul
     Ok(out)
 }
 
-/// The Pareto point nearest the ideal point with both objectives scaled to [0, 1].
+/// The point of `pareto` nearest the ideal point with both objectives scaled to [0, 1] over
+/// `pareto` (pass the usable points for the report's compromise).
 pub fn compromise_of(pareto: &[ParetoPoint]) -> Option<ParetoPoint> {
     let (lo1, hi1) = pareto
         .iter()
@@ -438,10 +467,17 @@ fn write_files(
         y_label: "f2 = mean |tau| (N m)".into(),
         ..Default::default()
     };
+    let (usable, unusable): (Vec<ParetoPoint>, Vec<ParetoPoint>) =
+        r.pareto.iter().partition(|p| p.usable());
     front.series.push(Series::points(
-        "ours",
-        r.pareto.iter().map(|p| p.f1).collect(),
-        r.pareto.iter().map(|p| p.f2).collect(),
+        format!("ours, usable ({})", usable.len()),
+        usable.iter().map(|p| p.f1).collect(),
+        usable.iter().map(|p| p.f2).collect(),
+    ));
+    front.series.push(Series::points(
+        format!("ours, max |e| > 1 deg ({})", unusable.len()),
+        unusable.iter().map(|p| p.f1).collect(),
+        unusable.iter().map(|p| p.f2).collect(),
     ));
     let paper = super::report::PAPER_TABLE1;
     front.series.push(Series::points(
@@ -453,6 +489,7 @@ fn write_files(
         &common.path(&format!("{label}_fig13_pareto.svg")),
         front.to_svg().as_bytes(),
     )?;
+    let mut runs = Vec::new();
     for (name, point) in [
         ("min_f1", r.min_f1),
         ("min_f2", r.min_f2),
@@ -463,13 +500,14 @@ fn write_files(
         r.responses.push(summarize(name, p.x(), &run));
         let csv = common.path(&format!("{label}_response_{name}.csv"));
         write_response(&csv, &run)?;
-        super::report::response_figures(
-            common,
-            &format!("{label}_{name}"),
-            &format!("{label}, {name}"),
-            &run,
-        )?;
+        runs.push((name, run));
     }
+    // Fig. 14, 15, 17: the three responses on shared axes.
+    let sets: Vec<(String, String, &cosim::runner::RunResult)> = runs
+        .iter()
+        .map(|(name, run)| (format!("{label}_{name}"), format!("{label}, {name}"), run))
+        .collect();
+    super::report::response_figures_shared(common, &sets)?;
     output::write_json(&common.path(&format!("{label}_summary.json")), r)?;
     Ok(())
 }

@@ -119,11 +119,14 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 impl Plot {
-    /// The SVG text.
-    pub fn to_svg(&self) -> String {
+    /// The SVG text, on the y range of the data or on `fixed_y` (data units).
+    fn render(&self, fixed_y: Option<(f64, f64)>) -> String {
         let tr = |v: f64| if self.log_y { v.max(1e-300).log10() } else { v };
         let (x0, x1) = range(self.series.iter().flat_map(|s| s.x.iter().copied()));
-        let (y0, y1) = range(self.series.iter().flat_map(|s| s.y.iter().map(|&v| tr(v))));
+        let (y0, y1) = match fixed_y {
+            Some((lo, hi)) if tr(hi) > tr(lo) => (tr(lo), tr(hi)),
+            _ => range(self.series.iter().flat_map(|s| s.y.iter().map(|&v| tr(v)))),
+        };
         let pw = W - LEFT - RIGHT;
         let ph = H - TOP - BOTTOM;
         let sx = |x: f64| LEFT + (x - x0) / (x1 - x0) * pw;
@@ -339,6 +342,157 @@ pub fn heatmap_svg(
         bx + 26.0,
         TOP + ph,
         fmt_tick(zmin)
+    );
+    s.push_str("</svg>\n");
+    s
+}
+
+impl Plot {
+    /// The SVG text.
+    pub fn to_svg(&self) -> String {
+        self.render(None)
+    }
+
+    /// The SVG text with the y axis fixed to [lo, hi], so that several plots share one scale.
+    pub fn to_svg_with_y_range(&self, lo: f64, hi: f64) -> String {
+        self.render(Some((lo, hi)))
+    }
+
+    /// The padded y range of the data of all `plots` together (for [`Plot::to_svg_with_y_range`]).
+    pub fn shared_y_range(plots: &[&Plot]) -> (f64, f64) {
+        range(
+            plots
+                .iter()
+                .flat_map(|p| p.series.iter().flat_map(|s| s.y.iter().copied())),
+        )
+    }
+}
+
+/// Grouped bars on a logarithmic y axis, drawn from `baseline` (e.g. a ratio of 1): one group
+/// per category, one bar per series (`groups`: label and one value per category). A value that
+/// is not finite and positive is no bar: an "x" at the baseline marks it (a failed run).
+pub fn grouped_bars_svg(
+    title: &str,
+    y_label: &str,
+    categories: &[String],
+    groups: &[(String, Vec<f64>)],
+    baseline: f64,
+) -> String {
+    let ok = |v: f64| v.is_finite() && v > 0.0;
+    let values = groups
+        .iter()
+        .flat_map(|(_, v)| v.iter().copied())
+        .filter(|&v| ok(v))
+        .chain(std::iter::once(baseline).filter(|&b| ok(b)))
+        .map(f64::log10);
+    let (y0, y1) = range(values);
+    let pw = W - LEFT - RIGHT;
+    let ph = H - TOP - BOTTOM - 40.0;
+    let sy = |v: f64| TOP + ph - (v.log10() - y0) / (y1 - y0) * ph;
+    let base = if ok(baseline) {
+        sy(baseline).clamp(TOP, TOP + ph)
+    } else {
+        TOP + ph
+    };
+    let n_cat = categories.len().max(1) as f64;
+    let n_grp = groups.len().max(1) as f64;
+    let cw = pw / n_cat;
+    let bw = 0.8 * cw / n_grp;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" viewBox=\"0 0 {W} {H}\" font-family=\"sans-serif\" font-size=\"12\">"
+    );
+    let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
+    let _ = writeln!(
+        s,
+        "<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">{}</text>",
+        LEFT + pw / 2.0,
+        esc(title)
+    );
+    for t in ticks(y0, y1) {
+        let y = TOP + ph - (t - y0) / (y1 - y0) * ph;
+        let _ = writeln!(
+            s,
+            "<line x1=\"{LEFT}\" y1=\"{y:.1}\" x2=\"{}\" y2=\"{y:.1}\" stroke=\"#ddd\"/><text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>",
+            LEFT + pw,
+            LEFT - 6.0,
+            y + 4.0,
+            fmt_tick(10f64.powf(t))
+        );
+    }
+    for (c, name) in categories.iter().enumerate() {
+        let cx = LEFT + (c as f64 + 0.5) * cw;
+        let ty = TOP + ph + 14.0;
+        let _ = writeln!(
+            s,
+            "<text transform=\"translate({cx:.1},{ty:.1}) rotate(30)\" text-anchor=\"start\" font-size=\"11\">{}</text>",
+            esc(name)
+        );
+        for (g, (_, v)) in groups.iter().enumerate() {
+            let colour = COLOURS[g % COLOURS.len()];
+            let x = LEFT + c as f64 * cw + 0.1 * cw + g as f64 * bw;
+            match v.get(c).copied().filter(|&v| ok(v)) {
+                Some(v) => {
+                    let y = sy(v).clamp(TOP, TOP + ph);
+                    let (top, height) = if y < base {
+                        (y, base - y)
+                    } else {
+                        (base, y - base)
+                    };
+                    let _ = writeln!(
+                        s,
+                        "<rect x=\"{x:.1}\" y=\"{top:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{colour}\"/>",
+                        bw * 0.9,
+                        height.max(0.5)
+                    );
+                }
+                None => {
+                    let _ = writeln!(
+                        s,
+                        "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" fill=\"{colour}\" font-weight=\"bold\">x</text>",
+                        x + bw * 0.45,
+                        base - 3.0
+                    );
+                }
+            }
+        }
+    }
+    if ok(baseline) {
+        let _ = writeln!(
+            s,
+            "<line x1=\"{LEFT}\" y1=\"{base:.1}\" x2=\"{}\" y2=\"{base:.1}\" stroke=\"black\" stroke-dasharray=\"4 3\"/>",
+            LEFT + pw
+        );
+    }
+    let _ = writeln!(
+        s,
+        "<rect x=\"{LEFT}\" y=\"{TOP}\" width=\"{pw}\" height=\"{ph}\" fill=\"none\" stroke=\"black\"/>"
+    );
+    let _ = writeln!(
+        s,
+        "<text transform=\"translate(20,{}) rotate(-90)\" text-anchor=\"middle\">{}</text>",
+        TOP + ph / 2.0,
+        esc(y_label)
+    );
+    for (g, (label, _)) in groups.iter().enumerate() {
+        let c = COLOURS[g % COLOURS.len()];
+        let ly = TOP + 14.0 + 18.0 * g as f64;
+        let lx = LEFT + pw + 12.0;
+        let _ = writeln!(
+            s,
+            "<rect x=\"{lx}\" y=\"{}\" width=\"14\" height=\"8\" fill=\"{c}\"/><text x=\"{}\" y=\"{}\">{}</text>",
+            ly - 8.0,
+            lx + 20.0,
+            ly,
+            esc(label)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "<text x=\"{}\" y=\"{}\" font-size=\"11\">x: run failed</text>",
+        LEFT + pw + 12.0,
+        TOP + 14.0 + 18.0 * groups.len() as f64
     );
     s.push_str("</svg>\n");
     s

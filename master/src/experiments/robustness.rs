@@ -1,0 +1,683 @@
+//! The robustness study (docs/model.md 3.7): without re-tuning, each reported controller (IT2
+//! min f1, IT2 usable compromise, type-1 min f1, PSO PID) runs the trajectory in each scenario
+//! (nominal, payload, friction, geometry, sensor noise, one-step delay, 2 ms sampling). The
+//! table gives f1, f2, max |e| and f1 relative to the controller's nominal f1; a failed run is
+//! marked failed and never scored. The verdict compares the median and the worst f1 ratio over
+//! the perturbed scenarios, a failed run counting as an unbounded ratio.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::Ordering;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::baseline::PidResult;
+use super::tune::TuneResult;
+use super::{Common, ControllerHandles, Evaluator};
+use crate::error::{Error, Result};
+use crate::output;
+use crate::report::plot::grouped_bars_svg;
+use cosim::runner::System;
+use cosim::system::{Algorithm, Override, SystemConfig};
+
+/// The gains of a reported controller.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Gains {
+    /// The PID-type fuzzy controller (IT2 for alpha > 0, type-1 for alpha = 0).
+    Fuzzy {
+        /// Blurring degree.
+        alpha: f64,
+        /// Output scaling factor.
+        ku: f64,
+        /// [Kp, Kd, Ki, Ka].
+        x: [f64; 4],
+    },
+    /// The plain PID, [Kp, Ki, Kd].
+    Pid {
+        /// [Kp, Ki, Kd].
+        gains: [f64; 3],
+    },
+}
+
+/// A controller of the study.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Controller {
+    /// Its name in the report ("IT2 min f1", ...).
+    pub name: String,
+    /// Its gains.
+    pub gains: Gains,
+}
+
+/// Names of the controllers, in the order of docs/model.md 3.7.
+pub const IT2_MIN_F1: &str = "IT2 min f1";
+/// The IT2 usable compromise.
+pub const IT2_COMPROMISE: &str = "IT2 usable compromise";
+/// The type-1 FLC's min f1 point.
+pub const TYPE1_MIN_F1: &str = "type-1 min f1";
+/// The PSO-tuned PID.
+pub const PSO_PID: &str = "PSO PID";
+
+/// One scenario: everything nominal except its `--set` overrides and algorithm.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Scenario {
+    /// Short identifier (`--scenarios`, CSV).
+    pub id: String,
+    /// What changes, in words.
+    pub name: String,
+    /// Overrides `fmu.var=value` (also `master.step`).
+    pub set: Vec<String>,
+    /// The master algorithm, if not the system's.
+    pub algorithm: Option<Algorithm>,
+}
+
+impl Scenario {
+    fn new(id: &str, name: &str, set: Vec<String>) -> Self {
+        Scenario {
+            id: id.into(),
+            name: name.into(),
+            set,
+            algorithm: None,
+        }
+    }
+
+    /// Whether this is the nominal scenario.
+    pub fn is_nominal(&self) -> bool {
+        self.set.is_empty() && self.algorithm.is_none()
+    }
+
+    /// The system of this scenario: `base` with its overrides and algorithm.
+    pub fn system(&self, base: &SystemConfig) -> Result<SystemConfig> {
+        let overrides = self
+            .set
+            .iter()
+            .map(|s| {
+                s.parse::<Override>()
+                    .map_err(|e| Error::config(&self.id, e))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let mut config = base.clone();
+        config.apply(&overrides)?;
+        if let Some(a) = self.algorithm {
+            config.algorithm = a;
+        }
+        Ok(config)
+    }
+}
+
+/// A real plant parameter of `base`, else the robot's nominal value.
+fn plant_value(base: &SystemConfig, name: &str, nominal: f64) -> f64 {
+    base.fmu
+        .iter()
+        .find(|f| f.name == "plant")
+        .and_then(|f| f.parameters.get(name))
+        .and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)))
+        .unwrap_or(nominal)
+}
+
+/// The scenarios of docs/model.md 3.7 on `base` (10: nominal, payload 0 / 2 / 3 kg, friction
+/// x2 and x4, arms +5 % with rods -5 %, sensor noise, one-step delay, 2 ms sampling).
+pub fn scenarios(base: &SystemConfig) -> Vec<Scenario> {
+    let p = delta::RobotParams::default();
+    let fv = plant_value(base, "Fv", p.fv);
+    let fc = plant_value(base, "Fc", p.fc);
+    let l_arm = plant_value(base, "l_arm", p.l_arm);
+    let l_rod = plant_value(base, "l_rod", p.l_rod);
+    let mut out = vec![Scenario::new("nominal", "nominal", Vec::new())];
+    for m in [0, 2, 3] {
+        out.push(Scenario::new(
+            &format!("payload-{m}kg"),
+            &format!("payload {m} kg"),
+            vec![format!("plant.m_payload={m}.0")],
+        ));
+    }
+    for k in [2, 4] {
+        out.push(Scenario::new(
+            &format!("friction-x{k}"),
+            &format!("friction x{k}"),
+            vec![
+                format!("plant.Fv={:?}", fv * k as f64),
+                format!("plant.Fc={:?}", fc * k as f64),
+            ],
+        ));
+    }
+    out.push(Scenario::new(
+        "geometry",
+        "arms +5 %, rods -5 %",
+        vec![
+            format!("plant.l_arm={:?}", l_arm * 1.05),
+            format!("plant.l_rod={:?}", l_rod * 0.95),
+        ],
+    ));
+    out.push(Scenario::new(
+        "noise",
+        "sensor noise",
+        vec![
+            "plant.q_noise=2e-4".into(),
+            "plant.qd_noise=2e-2".into(),
+            "plant.seed=1".into(),
+        ],
+    ));
+    out.push(Scenario {
+        algorithm: Some(Algorithm::Jacobi),
+        ..Scenario::new("delay", "one-step delay (Jacobi)", Vec::new())
+    });
+    out.push(Scenario::new(
+        "sampling-2ms",
+        "2 ms sampling",
+        vec!["master.step=0.002".into()],
+    ));
+    out
+}
+
+/// The scenarios named by `ids` (the nominal one always included, first, for the ratios).
+pub fn select(all: &[Scenario], ids: &[String]) -> Result<Vec<Scenario>> {
+    if ids.is_empty() {
+        return Ok(all.to_vec());
+    }
+    let known: Vec<&str> = all.iter().map(|s| s.id.as_str()).collect();
+    for id in ids {
+        if !known.contains(&id.as_str()) {
+            return Err(Error::config(
+                "--scenarios",
+                format!("unknown scenario \"{id}\" (one of {})", known.join(", ")),
+            ));
+        }
+    }
+    Ok(all
+        .iter()
+        .filter(|s| s.is_nominal() || ids.contains(&s.id))
+        .cloned()
+        .collect())
+}
+
+/// The reported controllers of a finished run (those present).
+pub fn controllers(
+    it2: Option<&TuneResult>,
+    type1: Option<&TuneResult>,
+    pid: Option<&PidResult>,
+) -> Vec<Controller> {
+    let fuzzy = |name: &str, t: &TuneResult, p: &super::tune::ParetoPoint| Controller {
+        name: name.into(),
+        gains: Gains::Fuzzy {
+            alpha: t.config.alpha,
+            ku: t.config.ku,
+            x: p.x(),
+        },
+    };
+    let mut out = Vec::new();
+    if let Some(t) = it2 {
+        if let Some(p) = &t.min_f1 {
+            out.push(fuzzy(IT2_MIN_F1, t, p));
+        }
+        // Only a compromise chosen among usable points (older files chose among all).
+        if let Some(p) = t.compromise.as_ref().filter(|p| p.usable()) {
+            out.push(fuzzy(IT2_COMPROMISE, t, p));
+        }
+    }
+    if let Some(t) = type1
+        && let Some(p) = &t.min_f1
+    {
+        out.push(fuzzy(TYPE1_MIN_F1, t, p));
+    }
+    if let Some(p) = pid {
+        out.push(Controller {
+            name: PSO_PID.into(),
+            gains: Gains::Pid { gains: p.gains },
+        });
+    }
+    out
+}
+
+fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Option<T>> {
+    match std::fs::read_to_string(path) {
+        Ok(text) => serde_json::from_str(&text)
+            .map(Some)
+            .map_err(|e| Error::config(path.display().to_string(), e.to_string())),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(Error::io(path, e)),
+    }
+}
+
+/// The reported controllers of a finished `paper`, `tune` or `baseline` output folder
+/// (`it2_summary.json`, `type1_summary.json`, `pid_summary.json`, those present).
+pub fn controllers_from(dir: &Path) -> Result<Vec<Controller>> {
+    let it2: Option<TuneResult> = read_json(&dir.join("it2_summary.json"))?;
+    let type1: Option<TuneResult> = read_json(&dir.join("type1_summary.json"))?;
+    let pid: Option<PidResult> = read_json(&dir.join("pid_summary.json"))?;
+    let out = controllers(it2.as_ref(), type1.as_ref(), pid.as_ref());
+    if out.is_empty() {
+        return Err(Error::config(
+            "robustness",
+            format!(
+                "no controllers in {}: run `master paper` (or tune / baseline) into it first",
+                dir.display()
+            ),
+        ));
+    }
+    Ok(out)
+}
+
+/// One controller in one scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    /// Controller name.
+    pub controller: String,
+    /// Scenario id.
+    pub scenario: String,
+    /// The run reached the stop time with finite objectives.
+    pub completed: bool,
+    /// Why not.
+    pub failure: Option<String>,
+    /// ITAE (rad s^2), on the scenario's own samples; `None` when failed.
+    pub f1: Option<f64>,
+    /// Mean |tau| summed (N m); `None` when failed.
+    pub f2: Option<f64>,
+    /// Largest |e_i,k| (rad); `None` when failed.
+    pub max_abs_error: Option<f64>,
+    /// f1 / the controller's nominal f1; `None` when this or the nominal run failed.
+    pub f1_ratio: Option<f64>,
+}
+
+/// How much one controller degrades over the perturbed scenarios.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Degradation {
+    /// Controller name.
+    pub controller: String,
+    /// Median f1 ratio over the perturbed scenarios (a failed run counts as unbounded;
+    /// `None` = unbounded).
+    pub median_ratio: Option<f64>,
+    /// Largest f1 ratio (`None` = unbounded: some run failed).
+    pub worst_ratio: Option<f64>,
+    /// Perturbed scenarios run.
+    pub scenarios: usize,
+    /// Of which failed.
+    pub failed: usize,
+}
+
+/// The study's result (`robustness.json`).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RobustnessResult {
+    /// The controllers.
+    pub controllers: Vec<Controller>,
+    /// The scenarios, nominal first.
+    pub scenarios: Vec<Scenario>,
+    /// One row per controller and scenario (scenario-major).
+    pub rows: Vec<Row>,
+    /// Per controller, over the perturbed scenarios.
+    pub degradation: Vec<Degradation>,
+    /// The verdict on the paper's claim, in words, from `degradation`.
+    pub verdict: String,
+    /// Whether the claim holds (IT2 min f1 has a lower median ratio than type-1 min f1 and the
+    /// PID); `None` if a controller needed for the comparison is missing.
+    pub claim_holds: Option<bool>,
+}
+
+impl RobustnessResult {
+    /// The row of `controller` in `scenario`.
+    pub fn row(&self, controller: &str, scenario: &str) -> Option<&Row> {
+        self.rows
+            .iter()
+            .find(|r| r.controller == controller && r.scenario == scenario)
+    }
+}
+
+fn settings(
+    h: &ControllerHandles,
+    g: &Gains,
+) -> Vec<(cosim::runner::ParamHandle, cosim::runner::ParamValue)> {
+    match g {
+        Gains::Fuzzy { alpha, ku, x } => h.fuzzy(*alpha, *ku, *x),
+        Gains::Pid { gains } => h.pid(*gains),
+    }
+}
+
+fn failed(controller: &str, scenario: &str, why: String) -> Row {
+    Row {
+        controller: controller.into(),
+        scenario: scenario.into(),
+        completed: false,
+        failure: Some(why),
+        f1: None,
+        f2: None,
+        max_abs_error: None,
+        f1_ratio: None,
+    }
+}
+
+/// The median of `v` (`f64::INFINITY` for unbounded entries).
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+/// Runs every controller in every scenario of `scenarios` on `base` and writes
+/// robustness.json, robustness.csv and robustness_f1_ratio.svg.
+pub fn run(
+    base: &SystemConfig,
+    controllers: &[Controller],
+    scenarios: &[Scenario],
+    common: &Common,
+) -> Result<RobustnessResult> {
+    if controllers.is_empty() {
+        return Err(Error::config("robustness", "no controllers to run"));
+    }
+    let nominal = scenarios
+        .iter()
+        .find(|s| s.is_nominal())
+        .map(|s| s.id.clone())
+        .ok_or_else(|| Error::config("robustness", "the scenarios lack the nominal one"))?;
+    // One evaluator per scenario; a scenario whose system cannot be made (an unknown
+    // parameter, say) fails for every controller.
+    let evaluators: Vec<std::result::Result<(Evaluator, ControllerHandles), String>> = scenarios
+        .iter()
+        .map(|s| {
+            let make = || -> Result<(Evaluator, ControllerHandles)> {
+                let system = Arc::new(System::new(s.system(base)?)?);
+                let e = Evaluator::new(system, None)?;
+                let h = ControllerHandles::new(&e)?;
+                Ok((e, h))
+            };
+            make().map_err(|e| e.to_string())
+        })
+        .collect();
+    let jobs: Vec<(usize, usize)> = (0..scenarios.len())
+        .flat_map(|s| (0..controllers.len()).map(move |c| (s, c)))
+        .collect();
+    let bar = common.bar(jobs.len() as u64, "robustness scenarios");
+    let rows: Vec<Result<Row>> = jobs
+        .par_iter()
+        .map(|&(si, ci)| {
+            if common.cancel.load(Ordering::Relaxed) {
+                return Err(Error::config("robustness", "cancelled (Ctrl-C)"));
+            }
+            let (s, c) = (&scenarios[si], &controllers[ci]);
+            let row = match &evaluators[si] {
+                Err(why) => failed(&c.name, &s.id, why.clone()),
+                Ok((e, h)) => {
+                    let o = e.evaluate(&settings(h, &c.gains));
+                    let (f1, f2) = (o.objectives.f1, o.objectives.f2);
+                    if o.complete && o.failure.is_none() && f1.is_finite() && f2.is_finite() {
+                        Row {
+                            controller: c.name.clone(),
+                            scenario: s.id.clone(),
+                            completed: true,
+                            failure: None,
+                            f1: Some(f1),
+                            f2: Some(f2),
+                            max_abs_error: Some(o.max_abs_error),
+                            f1_ratio: None,
+                        }
+                    } else {
+                        let why = o.failure.unwrap_or_else(|| {
+                            format!(
+                                "stopped at {:.0} % of the run",
+                                100.0 * o.fraction.clamp(0.0, 1.0)
+                            )
+                        });
+                        failed(&c.name, &s.id, why)
+                    }
+                }
+            };
+            bar.inc(1);
+            Ok(row)
+        })
+        .collect();
+    bar.finish_and_clear();
+    let mut rows = rows.into_iter().collect::<Result<Vec<_>>>()?;
+    let nominal_f1: Vec<Option<f64>> = controllers
+        .iter()
+        .map(|c| {
+            rows.iter()
+                .find(|r| r.controller == c.name && r.scenario == nominal)
+                .and_then(|r| r.f1)
+        })
+        .collect();
+    for r in &mut rows {
+        let ci = controllers.iter().position(|c| c.name == r.controller);
+        if let (Some(f1), Some(Some(n))) = (r.f1, ci.map(|i| nominal_f1[i])) {
+            r.f1_ratio = finite(f1 / n);
+        }
+    }
+    let degradation: Vec<Degradation> = controllers
+        .iter()
+        .map(|c| {
+            let ratios: Vec<f64> = rows
+                .iter()
+                .filter(|r| r.controller == c.name && r.scenario != nominal)
+                .map(|r| r.f1_ratio.unwrap_or(f64::INFINITY))
+                .collect();
+            Degradation {
+                controller: c.name.clone(),
+                median_ratio: finite(median(ratios.clone())),
+                worst_ratio: finite(ratios.iter().copied().fold(f64::NAN, f64::max)),
+                scenarios: ratios.len(),
+                failed: ratios.iter().filter(|v| v.is_infinite()).count(),
+            }
+        })
+        .collect();
+    let (verdict, claim_holds) = verdict(&degradation);
+    let result = RobustnessResult {
+        controllers: controllers.to_vec(),
+        scenarios: scenarios.to_vec(),
+        rows,
+        degradation,
+        verdict,
+        claim_holds,
+    };
+    write_files(&result, common)?;
+    Ok(result)
+}
+
+fn show_ratio(v: Option<f64>) -> String {
+    v.map_or("unbounded (a run failed)".into(), |v| format!("{v:.3}"))
+}
+
+/// The verdict on the paper's claim (the IT2 FLC degrades less than the type-1 FLC and the
+/// PID), from the median f1 ratios over the perturbed scenarios (the worst ratio beside).
+fn verdict(d: &[Degradation]) -> (String, Option<bool>) {
+    let get = |name: &str| d.iter().find(|x| x.controller == name);
+    let key = |x: &Degradation| x.median_ratio.unwrap_or(f64::INFINITY);
+    let (Some(it2), Some(t1), Some(pid)) = (get(IT2_MIN_F1), get(TYPE1_MIN_F1), get(PSO_PID))
+    else {
+        return (
+            "Not judged: the study needs IT2 min f1, type-1 min f1 and the PSO PID.".into(),
+            None,
+        );
+    };
+    if it2.scenarios == 0 {
+        return ("Not judged: no perturbed scenario was run.".into(), None);
+    }
+    let holds = key(it2) < key(t1) && key(it2) < key(pid);
+    let mut s = format!(
+        "Measure: the median, over the {} perturbed scenarios, of f1 / nominal f1 (a failed run \
+         counts as unbounded). IT2 min f1: median {}, worst {}; type-1 min f1: median {}, worst {}; \
+         PSO PID: median {}, worst {}. ",
+        it2.scenarios,
+        show_ratio(it2.median_ratio),
+        show_ratio(it2.worst_ratio),
+        show_ratio(t1.median_ratio),
+        show_ratio(t1.worst_ratio),
+        show_ratio(pid.median_ratio),
+        show_ratio(pid.worst_ratio),
+    );
+    let against = |other: &Degradation, name: &str| {
+        if key(it2) < key(other) {
+            format!("less than the {name}")
+        } else if key(it2) == key(other) {
+            format!("as much as the {name}")
+        } else {
+            format!("more than the {name}")
+        }
+    };
+    let _ = write!(
+        s,
+        "By this measure the IT2 FLC degrades {} and {}: the paper's claim {}.",
+        against(t1, "type-1 FLC"),
+        against(pid, "PID"),
+        if holds {
+            "holds on our plant"
+        } else {
+            "does not hold on our plant"
+        }
+    );
+    if let Some(c) = get(IT2_COMPROMISE) {
+        let _ = write!(
+            s,
+            " The IT2 usable compromise: median {}, worst {}.",
+            show_ratio(c.median_ratio),
+            show_ratio(c.worst_ratio)
+        );
+    }
+    (s, Some(holds))
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\"").replace('\n', " "))
+    } else {
+        s.to_string()
+    }
+}
+
+fn write_files(r: &RobustnessResult, common: &Common) -> Result<()> {
+    let num = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:e}"));
+    let mut csv =
+        String::from("scenario,controller,completed,f1,f2,max_abs_error,f1_ratio,failure\n");
+    for row in &r.rows {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{},{}",
+            csv_field(&row.scenario),
+            csv_field(&row.controller),
+            row.completed,
+            num(row.f1),
+            num(row.f2),
+            num(row.max_abs_error),
+            num(row.f1_ratio),
+            csv_field(row.failure.as_deref().unwrap_or(""))
+        );
+    }
+    output::write_atomic(&common.path("robustness.csv"), csv.as_bytes())?;
+    output::write_json(&common.path("robustness.json"), r)?;
+    let categories: Vec<String> = r.scenarios.iter().map(|s| s.name.clone()).collect();
+    let groups: Vec<(String, Vec<f64>)> = r
+        .controllers
+        .iter()
+        .map(|c| {
+            let v = r
+                .scenarios
+                .iter()
+                .map(|s| {
+                    r.row(&c.name, &s.id)
+                        .and_then(|x| x.f1_ratio)
+                        .unwrap_or(f64::NAN)
+                })
+                .collect();
+            (c.name.clone(), v)
+        })
+        .collect();
+    let svg = grouped_bars_svg(
+        "Robustness: f1 / nominal f1 per scenario (no re-tuning)",
+        "f1 / nominal f1 (log scale)",
+        &categories,
+        &groups,
+        1.0,
+    );
+    output::write_atomic(&common.path("robustness_f1_ratio.svg"), svg.as_bytes())
+}
+
+/// The report's robustness section (Markdown); `prefix` goes before the figure's file name.
+pub fn report_section(r: &RobustnessResult, prefix: &str) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "## Robustness without re-tuning (docs/model.md 3.7)\n\n{} controllers in {} scenarios \
+         (`robustness.csv`, `robustness.json`). f1 is on each scenario's own samples; a failed run \
+         is marked failed and not scored.\n",
+        r.controllers.len(),
+        r.scenarios.len()
+    );
+    let _ = writeln!(s, "| scenario | what changes |\n|---|---|");
+    for sc in &r.scenarios {
+        let mut what = sc.set.join(", ");
+        if let Some(a) = sc.algorithm {
+            what = format!("algorithm {a:?}");
+        }
+        if what.is_empty() {
+            what = "-".into();
+        }
+        let _ = writeln!(s, "| {} | {} |", sc.name, what);
+    }
+    s.push('\n');
+    let _ = writeln!(
+        s,
+        "| scenario | controller | completed | f1 (rad s^2) | f2 (N m) | max abs(e) (rad) | f1 / nominal f1 |\n|---|---|---|---|---|---|---|"
+    );
+    let num = |v: Option<f64>, d: usize| v.map_or("-".to_string(), |v| format!("{v:.d$}"));
+    for row in &r.rows {
+        let name = r
+            .scenarios
+            .iter()
+            .find(|x| x.id == row.scenario)
+            .map_or(row.scenario.as_str(), |x| x.name.as_str());
+        let completed = if row.completed {
+            "yes".to_string()
+        } else {
+            format!(
+                "**failed**: {}",
+                row.failure
+                    .as_deref()
+                    .unwrap_or("")
+                    .replace('|', "/")
+                    .replace('\n', " ")
+            )
+        };
+        let _ = writeln!(
+            s,
+            "| {name} | {} | {completed} | {} | {} | {} | {} |",
+            row.controller,
+            num(row.f1, 4),
+            num(row.f2, 4),
+            num(row.max_abs_error, 5),
+            num(row.f1_ratio, 3)
+        );
+    }
+    s.push('\n');
+    let _ = writeln!(
+        s,
+        "![f1 / nominal f1 per scenario]({prefix}robustness_f1_ratio.svg)\n"
+    );
+    let _ = writeln!(
+        s,
+        "| controller | median f1 ratio | worst f1 ratio | perturbed scenarios | failed |\n|---|---|---|---|---|"
+    );
+    for d in &r.degradation {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} |",
+            d.controller,
+            d.median_ratio
+                .map_or("unbounded".into(), |v| format!("{v:.3}")),
+            d.worst_ratio
+                .map_or("unbounded".into(), |v| format!("{v:.3}")),
+            d.scenarios,
+            d.failed
+        );
+    }
+    let _ = writeln!(s, "\n**Verdict.** {}\n", r.verdict);
+    s
+}
