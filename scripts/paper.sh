@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Runs the whole paper on the embedded defaults (SPEC settings: alpha sweep step 0.05,
-# NSGA-II population 200 x 200 generations, PSO-tuned PID, type-1 FLC) and writes every table
-# and figure into results/ (results/report.md sets the paper's numbers beside ours).
+# Runs the whole paper on the embedded defaults (the settings of docs/model.md sections 3.3-3.6:
+# alpha sweep step 0.05, NSGA-II population 200 x 200 generations, PSO-tuned PID, type-1 FLC) and
+# writes every table and figure into results/ (results/report.md sets the paper's numbers beside
+# ours).
 # Extra arguments go to `master paper` (e.g. --threads 2, --out DIR).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -1,5 +1,5 @@
-//! Rigid-body dynamics of the Delta robot (SPEC 2.2; paper Eq. 1-7), Codourey's lumped-mass
-//! virtual-work model with joint friction:
+//! Rigid-body dynamics of the Delta robot (docs/model.md 2.3; paper Eq. 1-7), Codourey's
+//! lumped-mass virtual-work model with joint friction:
 //!
 //! ```text
 //! tau = A(q) qdd + Tcc(q, qd) qd + Tg(q) + Fv qd + Fc sgn(qd)              (Eq. 3, 7)

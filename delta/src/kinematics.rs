@@ -1,10 +1,10 @@
-//! Closed-form kinematics of the Delta robot (SPEC 2, 2.1): inverse kinematics (elbow out),
-//! forward kinematics (three-sphere intersection, lower root), the Jacobian `J` with
+//! Closed-form kinematics of the Delta robot (docs/model.md 2.1, 2.2): inverse kinematics (elbow
+//! out), forward kinematics (three-sphere intersection, lower root), the Jacobian `J` with
 //! `Xdot = J qdot` and its time derivative `Jdot` with `Xdd = J qdd + Jdot qd`.
 //!
-//! Frames: base centre at the origin, z up. Chain `i` (0-based here, `q_{i+1}` in SPEC names) is
-//! rotated by `phi_i = 0, 120, 240` degrees about z. In the chain frame the shoulder axis passes
-//! through `(R, 0, 0)` (parallel to the chain's y axis), the elbow is at
+//! Frames: base centre at the origin, z up. Chain `i` (0-based here, `q_{i+1}` in the FMU variable
+//! names) is rotated by `phi_i = 0, 120, 240` degrees about z. In the chain frame the shoulder
+//! axis passes through `(R, 0, 0)` (parallel to the chain's y axis), the elbow is at
 //! `(R + la cos q, 0, -la sin q)` (q = 0 horizontal outwards, positive downwards) and the rods of
 //! length `lb` join the elbow to the platform rod joint at `X + (r, 0, 0)`. The parallelograms
 //! keep the platform parallel to the base, so only its centre `X` is a coordinate.
@@ -21,9 +21,9 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::params::RobotParams;
 
-/// Parallel (type II) singularity threshold on `|det(unit rod vectors)|` (SPEC 2.1).
+/// Parallel (type II) singularity threshold on `|det(unit rod vectors)|` (docs/model.md 2.2).
 pub const PARALLEL_SINGULARITY_THRESHOLD: f64 = 1e-6;
-/// Serial (type I) singularity threshold on `|s_i . t_i| / (la lb)` (SPEC 2.1).
+/// Serial (type I) singularity threshold on `|s_i . t_i| / (la lb)` (docs/model.md 2.2).
 pub const SERIAL_SINGULARITY_THRESHOLD: f64 = 1e-6;
 
 /// Chain angles `phi_i` about the base z axis (rad): 0, 120, 240 degrees.
@@ -72,7 +72,7 @@ pub enum Unreachability {
 }
 
 /// Why a kinematic computation has no regular answer. Joint and chain indices are 0-based;
-/// `Display` prints the SPEC's 1-based names (`q_1` ..).
+/// `Display` prints the 1-based FMU variable names (`q_1` ..).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum KinematicsError {
     /// No assembly for the point ([`Target::Platform`]) or joint angles ([`Target::Joints`]).

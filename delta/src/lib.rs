@@ -3,7 +3,7 @@
 //!
 //! Pure Rust (nalgebra fixed-size types, no heap allocation on the simulation path):
 //!
-//! * [`params`]: [`RobotParams`] (SPEC 2.2 table), validation, lumped quantities
+//! * [`params`]: [`RobotParams`] (docs/model.md 2.3 table), validation, lumped quantities
 //!   `m_elbow`, `m_n`, `I_L`;
 //! * [`kinematics`]: closed-form inverse (elbow out) and forward (three-sphere intersection,
 //!   lower root) kinematics, Jacobian `J` (`Xdot = J qd`) and `Jdot`, singularity checks;
@@ -14,7 +14,7 @@
 //!   `[q_min, q_max]`) that catch the arms when no torque holds them;
 //! * [`plant`]: the fixed-step RK4 simulation core shared by the plant FMU and direct masters.
 //!
-//! Frames (SPEC 2): base centre at the origin, z up, gravity along -z; chains at
+//! Frames (docs/model.md 2.1): base centre at the origin, z up, gravity along -z; chains at
 //! `phi_i = 0, 120, 240` degrees about z, joint 1 on +x; `q_i` is the angle of arm `i` below
 //! the base plane (0 horizontal outwards, positive downwards). See `README.md` for the
 //! derivations, the parameter table and the integrator accuracy.

@@ -1,4 +1,4 @@
-//! Robot parameters (SPEC 2.2 table) and their validation.
+//! Robot parameters (the table of docs/model.md section 2.3) and their validation.
 
 use core::fmt;
 
@@ -12,11 +12,11 @@ use crate::kinematics::{Kinematics, KinematicsError};
 /// [`RobotParams::validate`] requires the geometry to reach it.
 pub const TRAJECTORY_START: [f64; 3] = [0.0, 0.0, -0.6769];
 
-/// Physical parameters of the Delta robot (SPEC 2.2).
+/// Physical parameters of the Delta robot (docs/model.md 2.3).
 ///
-/// Field names are the SPEC names in snake case; [`RobotParams::NAMES`], [`RobotParams::get`] and
-/// [`RobotParams::set`] use the SPEC names exactly (`R_base`, `I_arm`, `Fv`, ...), which are also
-/// the plant FMU's parameter names. Serde uses the SPEC names as well.
+/// Field names are the names of docs/model.md 2.3 in snake case; [`RobotParams::NAMES`],
+/// [`RobotParams::get`] and [`RobotParams::set`] use those names exactly (`R_base`, `I_arm`, `Fv`,
+/// ...), which are also the plant FMU's parameter names. Serde uses those names as well.
 ///
 /// All torques, inertias and friction are joint side (after the reducer).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -73,7 +73,7 @@ pub struct RobotParams {
 }
 
 impl Default for RobotParams {
-    /// The SPEC 2.2 defaults.
+    /// The defaults of docs/model.md 2.3.
     fn default() -> Self {
         Self {
             r_base: 0.200,
@@ -96,33 +96,34 @@ impl Default for RobotParams {
     }
 }
 
-/// Why a [`RobotParams`] is rejected. Every variant names the parameter(s) by their SPEC names.
+/// Why a [`RobotParams`] is rejected. Every variant names the parameter(s) by their FMU variable
+/// names.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ParamError {
     /// The parameter is NaN or infinite.
     NotFinite {
-        /// SPEC name of the parameter.
+        /// FMU variable name of the parameter.
         name: &'static str,
         /// The offending value.
         value: f64,
     },
     /// A length or mass that must be strictly positive is zero or negative.
     NotPositive {
-        /// SPEC name of the parameter.
+        /// FMU variable name of the parameter.
         name: &'static str,
         /// The offending value.
         value: f64,
     },
     /// An inertia, friction coefficient, payload or gravity that must not be negative is negative.
     Negative {
-        /// SPEC name of the parameter.
+        /// FMU variable name of the parameter.
         name: &'static str,
         /// The offending value.
         value: f64,
     },
     /// The parameter lies outside its closed admissible interval.
     OutOfRange {
-        /// SPEC name of the parameter.
+        /// FMU variable name of the parameter.
         name: &'static str,
         /// The offending value.
         value: f64,
@@ -153,7 +154,7 @@ pub enum ParamError {
 }
 
 impl ParamError {
-    /// SPEC name(s) of the rejected parameter(s).
+    /// FMU variable name(s) of the rejected parameter(s).
     pub fn name(&self) -> &'static str {
         match self {
             ParamError::NotFinite { name, .. }
@@ -237,7 +238,7 @@ impl fmt::Display for UnknownParam {
 impl std::error::Error for UnknownParam {}
 
 impl RobotParams {
-    /// The SPEC 2.2 parameter names, in table order.
+    /// The parameter names of docs/model.md 2.3, in table order.
     pub const NAMES: [&'static str; 16] = [
         "R_base",
         "r_platform",
@@ -299,13 +300,14 @@ impl RobotParams {
         })
     }
 
-    /// Value of the parameter with SPEC name `name`.
+    /// Value of the parameter with FMU variable name `name`.
     pub fn get(&self, name: &str) -> Option<f64> {
         let mut copy = *self;
         copy.slot(name).map(|v| *v)
     }
 
-    /// Sets the parameter with SPEC name `name` (no validation; call [`RobotParams::validate`]).
+    /// Sets the parameter with FMU variable name `name` (no validation; call
+    /// [`RobotParams::validate`]).
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), UnknownParam> {
         match self.slot(name) {
             Some(v) => {
@@ -350,7 +352,7 @@ impl RobotParams {
     /// * `rod_lump_elbow` in [0, 1]; `eps_sgn` any finite value (`<= 0` is the pure sign);
     /// * workspace: the geometry must admit the paper's trajectory start [`TRAJECTORY_START`]
     ///   as a regular configuration, i.e. its inverse kinematics (elbow out) exists and is
-    ///   neither serially nor parallel singular by the SPEC 2.1 thresholds. Since regular
+    ///   neither serially nor parallel singular by the docs/model.md 2.2 thresholds. Since regular
     ///   configurations form an open set, a reachable neighbourhood of the start then exists.
     ///   For each chain this needs `|l_rod - l_arm| < d < l_arm + l_rod` with `d` the distance
     ///   from the shoulder to the rod joint at the start (0.6944 m with the defaults); rods too

@@ -1,4 +1,4 @@
-//! The simulation core shared by the plant FMU and direct-call masters (SPEC 4).
+//! The simulation core shared by the plant FMU and direct-call masters (docs/model.md 2.5, 4.1).
 //!
 //! State `(q, qd)`; over one communication step `h` the joint torque `tau` is held constant and
 //! the state is integrated by `n = ceil(h / h_max - 1e-12)` equal classical RK4 sub-steps.
@@ -29,7 +29,7 @@ use crate::stops::EndStops;
 pub const DEFAULT_H_MAX: f64 = 1e-3;
 
 /// Default initial joint angle `q0_i` (rad): the inverse kinematics of the trajectory start
-/// (0, 0, -0.6769) m with the default geometry (SPEC 4).
+/// (0, 0, -0.6769) m with the default geometry (docs/model.md 4.1).
 pub const DEFAULT_Q0: f64 = 0.312_066_628_811_653_6;
 
 /// Upper bound on the number of RK4 sub-steps of one [`Plant::do_step`].

@@ -1,5 +1,5 @@
-//! The paper's desired platform trajectory (SPEC 3, Eq. 16) and the joint reference derived
-//! from it:
+//! The paper's desired platform trajectory (docs/model.md 3.1, Eq. 16) and the joint reference
+//! derived from it:
 //!
 //! ```text
 //! x(t) = 0.1 cos(pi/2 t + pi) + 0.1    y(t) = 0.1 sin(pi/2 t + pi)    z(t) = -0.025 sin(2 pi t) - 0.6769
@@ -14,9 +14,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::kinematics::{Configuration, Kinematics, KinematicsError};
 
-/// Communication step of the experiment, `h = 1 ms` (SPEC 3).
+/// Communication step of the experiment, `h = 1 ms` (docs/model.md 3.1).
 pub const STEP: f64 = 1e-3;
-/// Number of communication steps, `N = 4000` (SPEC 3).
+/// Number of communication steps, `N = 4000` (docs/model.md 3.1).
 pub const N_STEPS: usize = 4000;
 
 /// Desired platform position, velocity and acceleration at one instant.
@@ -133,8 +133,8 @@ impl PaperTrajectory {
         Ok((JointReference { q: c.q, qd, qdd }, c))
     }
 
-    /// The sample times `t_k = k h`, `k = 0..=n` with `n = round(tf / h)` (SPEC 3: 4001 samples
-    /// for the default `tf` and `h = 1 ms`).
+    /// The sample times `t_k = k h`, `k = 0..=n` with `n = round(tf / h)` (docs/model.md 3.1:
+    /// 4001 samples for the default `tf` and `h = 1 ms`).
     pub fn sample_times(&self, h: f64) -> impl Iterator<Item = f64> + use<> {
         let n = (self.tf / h).round() as usize;
         (0..=n).map(move |k| k as f64 * h)

@@ -1,5 +1,5 @@
 //! Dynamics: energy conservation, inverse/forward consistency, gravity as the gradient of the
-//! potential, and the SPEC 2.2 torque figure along the paper's trajectory.
+//! potential, and the torque figure of docs/model.md 2.3 along the paper's trajectory.
 
 use delta::nalgebra::Vector3;
 use delta::{Dynamics, Kinematics, PaperTrajectory, Plant, PlantState, RobotParams};
@@ -165,8 +165,8 @@ fn energy_balance_with_held_torque_in_do_step() {
 }
 
 #[test]
-fn trajectory_torque_matches_spec() {
-    // SPEC 2.2: perfect tracking of Eq. 16, samples t_k = k 1e-3, mean over k = 0..3999.
+fn trajectory_torque_matches_the_model() {
+    // docs/model.md 2.3: perfect tracking of Eq. 16, samples t_k = k 1e-3, mean over k = 0..3999.
     let dynamics = Dynamics::default();
     let tr = PaperTrajectory::default();
     let mut sum = [0.0f64; 3];
@@ -192,7 +192,10 @@ fn trajectory_torque_matches_spec() {
     let f2: f64 = mean.iter().sum();
     println!("mean |tau| per joint = {mean:?} N m, summed = {f2:.6} N m");
     assert!((f2 - 11.47).abs() / 11.47 < 0.01, "f2 = {f2}");
-    assert_eq!(sign_changes, 0, "torque changes sign (SPEC: it never does)");
+    assert_eq!(
+        sign_changes, 0,
+        "torque changes sign (docs/model.md 3.2: it never does)"
+    );
 }
 
 #[test]

@@ -21,7 +21,7 @@ fn grid() -> impl Iterator<Item = Vector3<f64>> {
 }
 
 #[test]
-fn ik_of_trajectory_start_matches_spec() {
+fn ik_of_trajectory_start_matches_the_model() {
     let kin = Kinematics::default();
     let q = kin.inverse(&Vector3::new(0.0, 0.0, -0.6769)).unwrap();
     for i in 0..3 {
@@ -268,7 +268,7 @@ fn parallel_singularity_is_detected() {
 
 #[test]
 fn trajectory_stays_well_inside_workspace() {
-    // SPEC 2.2: joints -5..40 degrees, cond(J) <= 1.9 (measured max 1.90478, see README).
+    // docs/model.md 2.2: joints -5..40 degrees, cond(J) <= 1.9 (measured max 1.90478, see README).
     let kin = Kinematics::new(&RobotParams::default());
     let tr = PaperTrajectory::default();
     let (mut qmin, mut qmax, mut cmax) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);

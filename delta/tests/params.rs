@@ -3,7 +3,7 @@
 use delta::{ParamError, RobotParams};
 
 #[test]
-fn defaults_are_the_spec_table() {
+fn defaults_are_the_model_table() {
     let p = RobotParams::default();
     let table = [
         ("R_base", 0.200),
@@ -24,8 +24,8 @@ fn defaults_are_the_spec_table() {
         ("g", 9.81),
     ];
     assert_eq!(table.len(), RobotParams::NAMES.len());
-    for ((name, value), spec_name) in table.iter().zip(RobotParams::NAMES) {
-        assert_eq!(*name, spec_name);
+    for ((name, value), fmu_name) in table.iter().zip(RobotParams::NAMES) {
+        assert_eq!(*name, fmu_name);
         assert_eq!(p.get(name), Some(*value), "{name}");
     }
     assert!(p.validate().is_ok());
@@ -36,7 +36,7 @@ fn defaults_are_the_spec_table() {
 }
 
 #[test]
-fn get_and_set_by_spec_name() {
+fn get_and_set_by_fmu_name() {
     let mut p = RobotParams::default();
     p.set("I_motor", 0.05).unwrap();
     assert_eq!(p.i_motor, 0.05);

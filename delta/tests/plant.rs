@@ -42,8 +42,9 @@ fn max_dev(a: &[PlantState], b: &[PlantState]) -> (f64, f64) {
     (dq, dqd)
 }
 
-/// The same with the SPEC's default baseline PID (Kp 2000, Kd 60, Ki 0) tracking Eq. 16 from
-/// rest: a stiff sampled loop, whose 1 ms zero-order hold dominates the closed-loop dynamics.
+/// The same with the default baseline PID of docs/model.md 1.6 (Kp 2000, Kd 60, Ki 0) tracking
+/// Eq. 16 from rest: a stiff sampled loop, whose 1 ms zero-order hold dominates the closed-loop
+/// dynamics.
 fn run_pid(h_max: f64) -> Vec<PlantState> {
     let kin = Kinematics::default();
     let tr = PaperTrajectory::default();

@@ -1,7 +1,7 @@
 //! The controller model behind the FMI layer.
 //!
-//! Timing (SPEC 4): `fmi2DoStep(t_k, h)` samples the inputs set since the last step, computes
-//! `U_k` and `tau_k` with the current integral `I_k`, makes them the outputs (held over
+//! Timing (docs/model.md 4.2): `fmi2DoStep(t_k, h)` samples the inputs set since the last step,
+//! computes `U_k` and `tau_k` with the current integral `I_k`, makes them the outputs (held over
 //! `[t_k, t_k + h)`), then advances `I_{k+1} = I_k + h U_k`. In Initialization Mode the outputs
 //! are the law at the current inputs with `I = 0`; from `fmi2ExitInitializationMode` until the
 //! first step they hold the law at the inputs of that moment.

@@ -15,7 +15,7 @@ const fn input(name: &'static str, unit: &'static str, description: &'static str
 }
 
 /// Outputs are held over the communication step (sampled controller): discrete, and with no
-/// direct feedthrough from the inputs at a communication point (SPEC 4 timing). In
+/// direct feedthrough from the inputs at a communication point (docs/model.md 4.2 timing). In
 /// Initialization Mode they depend on the inputs and the parameters (attribute left out: all
 /// knowns).
 const fn output(name: &'static str, unit: &'static str, description: &'static str) -> VarSpec {

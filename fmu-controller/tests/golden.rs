@@ -10,8 +10,8 @@ use std::path::Path;
 
 use it2_fuzzy::controller::{ControllerInputs, ControllerParams, SampledController};
 
-/// The parameters of the reference run: the SPEC defaults with a stronger integral and a
-/// torque limit that is reached, so that the integrator and the clamp both show.
+/// The parameters of the reference run: the defaults of docs/model.md 4.1 with a stronger
+/// integral and a torque limit that is reached, so that the integrator and the clamp both show.
 pub fn reference_params() -> ControllerParams {
     ControllerParams {
         ki: 3.0,

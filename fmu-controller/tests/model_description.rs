@@ -13,9 +13,9 @@ fn committed_model_description_matches_the_variable_table() {
 }
 
 #[test]
-fn start_values_are_those_of_the_table_and_the_spec() {
+fn start_values_are_those_of_the_table_and_the_model() {
     fmi2_export::testing::check_start_values::<Controller>().unwrap();
-    // SPEC 4 defaults, by name.
+    // The defaults of docs/model.md 4.1, by name.
     let start = |name: &str| {
         it2flc_controller::vars::Vr::VARIABLES
             .iter()

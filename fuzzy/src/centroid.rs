@@ -12,8 +12,8 @@
 //! `yl = N(xi)/D(xi)` is evaluated there (this ratio is stationary at the root, so the result is
 //! accurate to rounding, about 1e-16). `yr` is the same with `mu_U` and `mu_L` swapped.
 //!
-//! No discretisation is involved; the SPEC requirement of 1e-9 is met with a wide margin
-//! (see the tests on the paper's output sets, `d = 0.06670081969902577`).
+//! No discretisation is involved; the requirement of 1e-9 (docs/model.md 1.3) is met with a wide
+//! margin (see the tests on the paper's output sets, `d = 0.06670081969902577`).
 
 use crate::interval::Interval;
 use crate::sets::{It2Set, Pwl, SetError};

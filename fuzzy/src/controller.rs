@@ -1,4 +1,5 @@
-//! The sampled three-joint controller: everything the controller FMU computes (SPEC 1, 4).
+//! The sampled three-joint controller: everything the controller FMU computes
+//! (docs/model.md 1.1, 4.1, 4.2).
 //!
 //! Per joint, with `e = q_ref - q`, `ed = qd_ref - qd`:
 //!
@@ -8,8 +9,8 @@
 //! * mode 1, PID: `tau = clamp(pid_Kp e + pid_Ki I_e + pid_Kd ed, -tau_max, tau_max)`, `I_e` the
 //!   integral of `e`; the output `U` is 0 in this mode.
 //!
-//! Timing (SPEC 4, zero-order hold): [`SampledController::sample`] at `t_k` computes `U_k` and
-//! `tau_k` from the inputs and the current integral `I_k`, then advances
+//! Timing (docs/model.md 4.2, zero-order hold): [`SampledController::sample`] at `t_k` computes
+//! `U_k` and `tau_k` from the inputs and the current integral `I_k`, then advances
 //! `I_{k+1} = I_k + h U_k` (`I_0 = 0`; mode 1: `I_e,k+1 = I_e,k + h e_k`). No anti-windup.
 //! [`SampledController::evaluate`] computes the law without advancing (before the first sample
 //! this is the initialization-mode output at `I = 0`).
@@ -21,7 +22,7 @@ use crate::reduce::TypeReducer;
 use crate::rules::TNorm;
 use crate::sets::DEFAULT_CENTRES;
 
-/// Controller mode (SPEC 4 parameter `mode`).
+/// Controller mode (parameter `mode` of docs/model.md 4.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum ControllerMode {
     /// 0: PID-type IT2 fuzzy controller.
@@ -31,7 +32,7 @@ pub enum ControllerMode {
 }
 
 impl ControllerMode {
-    /// SPEC integer code.
+    /// Integer code (docs/model.md 4.1).
     #[must_use]
     pub const fn code(self) -> i32 {
         match self {
@@ -40,7 +41,7 @@ impl ControllerMode {
         }
     }
 
-    /// Mode with SPEC code `code`.
+    /// Mode with code `code` (docs/model.md 4.1).
     #[must_use]
     pub const fn from_code(code: i32) -> Option<Self> {
         match code {
@@ -56,10 +57,10 @@ pub const MODE_FUZZY_PID: i32 = 0;
 /// Integer code of [`ControllerMode::Pid`].
 pub const MODE_PID: i32 = 1;
 
-/// The controller FMU's parameters, field by field as the SPEC 4 variables (`mode`, `alpha`,
-/// `Ku`, `Kp`, `Kd`, `Ki`, `Ka`, `c_1..c_4`, `type_reducer`, `tau_max`, `pid_Kp`, `pid_Ki`,
-/// `pid_Kd`). `mode` and `type_reducer` keep the raw FMU Integer codes; [`Self::validate`]
-/// rejects unknown codes.
+/// The controller FMU's parameters, field by field as the FMU variables of docs/model.md 4.1
+/// (`mode`, `alpha`, `Ku`, `Kp`, `Kd`, `Ki`, `Ka`, `c_1..c_4`, `type_reducer`, `tau_max`, `pid_Kp`,
+/// `pid_Ki`, `pid_Kd`). `mode` and `type_reducer` keep the raw FMU Integer codes;
+/// [`Self::validate`] rejects unknown codes.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ControllerParams {
     /// `mode`: 0 PID-type IT2 fuzzy, 1 PID.
@@ -91,9 +92,9 @@ pub struct ControllerParams {
 }
 
 impl Default for ControllerParams {
-    /// SPEC 4 defaults: mode 0, alpha 0.5, Ku 44, Kp 10.2423, Kd 0.2419, Ki 0.3440,
-    /// Ka 0.7715, c = (-1, -1/3, 1/3, 1), type_reducer 0, tau_max 100, pid_Kp 2000,
-    /// pid_Ki 0, pid_Kd 60.
+    /// The defaults of docs/model.md 4.1: mode 0, alpha 0.5, Ku 44, Kp 10.2423, Kd 0.2419,
+    /// Ki 0.3440, Ka 0.7715, c = (-1, -1/3, 1/3, 1), type_reducer 0, tau_max 100,
+    /// pid_Kp 2000, pid_Ki 0, pid_Kd 60.
     fn default() -> Self {
         Self {
             mode: MODE_FUZZY_PID,
@@ -113,10 +114,10 @@ impl Default for ControllerParams {
     }
 }
 
-/// An invalid parameter: its SPEC variable name, value and the reason.
+/// An invalid parameter: its FMU variable name, value and the reason.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ParamError {
-    /// SPEC variable name, e.g. `"alpha"`, `"Ku"`, `"c_2"`, `"tau_max"`.
+    /// FMU variable name, e.g. `"alpha"`, `"Ku"`, `"c_2"`, `"tau_max"`.
     pub name: &'static str,
     /// The rejected value.
     pub value: f64,
@@ -139,7 +140,7 @@ impl std::error::Error for ParamError {}
 const CENTRE_NAMES: [&str; 4] = ["c_1", "c_2", "c_3", "c_4"];
 
 impl ControllerParams {
-    /// Check every parameter; the error names the first offending SPEC variable.
+    /// Check every parameter; the error names the first offending FMU variable.
     ///
     /// Rejected: unknown `mode` or `type_reducer` codes, non-finite values, `alpha` outside
     /// `[0, 1]`, negative gains (`Ku`, `Kp`, `Kd`, `Ki`, `Ka`, `pid_Kp`, `pid_Ki`, `pid_Kd`),
@@ -288,7 +289,7 @@ pub struct ControllerOutputs {
 pub enum ControllerError {
     /// An input is NaN or infinite.
     NonFiniteInput {
-        /// SPEC variable name (`q_ref_1`, `qd_2`, ...).
+        /// FMU variable name (`q_ref_1`, `qd_2`, ...).
         name: &'static str,
         /// The value.
         value: f64,
@@ -340,7 +341,7 @@ pub struct ControllerState {
     pub last_outputs: Option<ControllerOutputs>,
 }
 
-/// The three-joint sampled controller with zero-order hold (SPEC 4 timing).
+/// The three-joint sampled controller with zero-order hold (docs/model.md 4.2 timing).
 ///
 /// Serialises as [`ControllerState`]; deserialising validates the parameters and rebuilds the
 /// fuzzy core, so a round trip gives an equal controller.
@@ -474,7 +475,7 @@ impl SampledController {
         self.law(inputs).map(|(out, _)| out)
     }
 
-    /// One sample at `t_k` with communication step `h` (SPEC 4): compute `U_k` and
+    /// One sample at `t_k` with communication step `h` (docs/model.md 4.2): compute `U_k` and
     /// `tau_k = clamp(Ku (Ka U_k + Ki I_k))` from `inputs` and `I_k`, then advance
     /// `I_{k+1} = I_k + h U_k` (mode 1: `+ h e_k`). Returns the outputs to hold over
     /// `[t_k, t_k + h)`. On error nothing changes.

@@ -1,7 +1,8 @@
-//! The paper's 2-input, 4-rule IT2 fuzzy PD core (SPEC 1.1-1.3) and its type-1 counterpart.
+//! The paper's 2-input, 4-rule IT2 fuzzy PD core (docs/model.md 1.2-1.5) and its type-1
+//! counterpart.
 //!
 //! Inputs `E`, `Ed` (normalised, clamped to `[-1, 1]`), each with the IT2 sets N and P of
-//! blurring degree `alpha`; rules (SPEC 1.2)
+//! blurring degree `alpha`; rules (docs/model.md 1.4)
 //!
 //! | rule | E | Ed | U  |
 //! |------|---|----|----|
@@ -31,7 +32,7 @@ pub enum Term {
     P,
 }
 
-/// The rule base of SPEC 1.2: `(term of E, term of Ed, consequent index 0..4 for Y1..Y4)`.
+/// The rule base of docs/model.md 1.4: `(term of E, term of Ed, consequent index 0..4 for Y1..Y4)`.
 pub const RULES: [(Term, Term, usize); 4] = [
     (Term::N, Term::N, 0),
     (Term::P, Term::N, 1),

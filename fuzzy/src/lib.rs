@@ -20,7 +20,7 @@
 //!
 //! [`flc::It2Flc`] is the paper's 2-input, 4-rule core `U = FLC(E, Ed)`; [`controller`] wraps
 //! it into the PID-type law `tau = clamp(Ku (Ka U + Ki int U dt))` for three joints with the
-//! sampled, zero-order-hold timing of the controller FMU (SPEC section 4).
+//! sampled, zero-order-hold timing of the controller FMU (docs/model.md section 4.2).
 //!
 //! ```
 //! use it2_fuzzy::flc::{FlcConfig, It2Flc};

@@ -30,7 +30,7 @@ use crate::interval::Interval;
 /// Largest rule count reduced without heap allocation by [`TypeReducer::reduce`].
 pub const STACK_RULES: usize = 32;
 
-/// The type-reduction algorithm (SPEC section 4 parameter `type_reducer`, codes 0..=3).
+/// The type-reduction algorithm (docs/model.md section 4.1 parameter `type_reducer`, codes 0..=3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 pub enum TypeReducer {
     /// Karnik-Mendel iterative switch-point algorithm (code 0, the default). Exact.
@@ -53,7 +53,7 @@ impl TypeReducer {
         Self::NieTan,
     ];
 
-    /// Integer code of SPEC section 4: 0 KM, 1 EKM, 2 EIASC, 3 Nie-Tan.
+    /// Integer code of docs/model.md section 4.1: 0 KM, 1 EKM, 2 EIASC, 3 Nie-Tan.
     #[must_use]
     pub const fn code(self) -> i32 {
         match self {
@@ -64,7 +64,7 @@ impl TypeReducer {
         }
     }
 
-    /// The reducer with SPEC code `code`, `None` for an unknown code.
+    /// The reducer with code `code` (docs/model.md 4.1), `None` for an unknown code.
     #[must_use]
     pub const fn from_code(code: i32) -> Option<Self> {
         match code {

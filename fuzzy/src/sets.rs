@@ -5,7 +5,7 @@
 //! membership functions here are piecewise linear, which lets [`mod@crate::centroid`] compute
 //! centroids in closed form.
 //!
-//! The paper's sets (SPEC 1.1): the antecedents N and P are shoulders blurred by the
+//! The paper's sets (docs/model.md 1.2, 1.3): the antecedents N and P are shoulders blurred by the
 //! blurring degree `alpha` ([`paper_negative`], [`paper_positive`]); the consequents Y1..Y4
 //! are symmetric triangles ([`paper_output_set`]).
 
@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::interval::Interval;
 
-/// `ramp(x; a, b)`: 1 for `x <= a`, 0 for `x >= b`, linear in between (SPEC 1.1).
+/// `ramp(x; a, b)`: 1 for `x <= a`, 0 for `x >= b`, linear in between (docs/model.md 1.2).
 ///
 /// With `a == b` it is the step `1` for `x <= a`, `0` for `x > a`. A NaN `x` gives NaN.
 #[inline]
@@ -459,8 +459,9 @@ fn check_alpha(alpha: f64) -> Result<(), SetError> {
     }
 }
 
-/// The paper's antecedent set N ("E-1") with blurring degree `alpha` in `[0, 1]` (SPEC 1.1):
-/// `N_upper(x) = ramp(x; -1 + alpha, 1 + alpha)`, `N_lower(x) = ramp(x; -1 - alpha, 1 - alpha)`.
+/// The paper's antecedent set N ("E-1") with blurring degree `alpha` in `[0, 1]`
+/// (docs/model.md 1.2): `N_upper(x) = ramp(x; -1 + alpha, 1 + alpha)`,
+/// `N_lower(x) = ramp(x; -1 - alpha, 1 - alpha)`.
 pub fn paper_negative(alpha: f64) -> Result<It2Set, SetError> {
     check_alpha(alpha)?;
     Ok(It2Set {

@@ -1,16 +1,17 @@
-//! Consequent centroid intervals (continuous KM) and the SPEC check value of d.
+//! Consequent centroid intervals (continuous KM) and the check value of d (docs/model.md 1.3).
 
 use it2_fuzzy::centroid::{CentroidError, centroid, centroid_on};
 use it2_fuzzy::sets::{DEFAULT_CENTRES, Mf, paper_negative, paper_output_set};
 use it2_fuzzy::{FlcConfig, It2Flc, It2Set};
 
-const D_SPEC: f64 = 0.06670081969902577;
+const D_CHECK: f64 = 0.06670081969902577;
 
 fn cubic(d: f64) -> f64 {
     675.0 * d * d * d - 5865.0 * d + 391.0
 }
 
-/// The root of the SPEC cubic in (0, 17/30) by bisection (independent of the library).
+/// The root of the cubic of docs/model.md 1.3 in (0, 17/30) by bisection (independent of the
+/// library).
 fn cubic_root() -> f64 {
     let (mut a, mut b) = (0.0f64, 17.0 / 30.0);
     assert!(cubic(a) > 0.0 && cubic(b) < 0.0);
@@ -24,20 +25,20 @@ fn cubic_root() -> f64 {
 #[test]
 fn default_output_sets_d_value() {
     let root = cubic_root();
-    assert!((root - D_SPEC).abs() < 1e-15, "cubic root {root}");
+    assert!((root - D_CHECK).abs() < 1e-15, "cubic root {root}");
     for &c in &DEFAULT_CENTRES {
         let y = centroid(&paper_output_set(c)).unwrap();
         let d_left = c - y.lo;
         let d_right = y.hi - c;
-        assert!((d_left - D_SPEC).abs() < 1e-9, "c = {c}: d = {d_left}");
-        assert!((d_right - D_SPEC).abs() < 1e-9, "c = {c}: d = {d_right}");
+        assert!((d_left - D_CHECK).abs() < 1e-9, "c = {c}: d = {d_left}");
+        assert!((d_right - D_CHECK).abs() < 1e-9, "c = {c}: d = {d_right}");
         // in fact to rounding
         assert!((d_left - root).abs() < 1e-14 && (d_right - root).abs() < 1e-14);
         assert!(cubic(d_left).abs() < 1e-9 && cubic(d_right).abs() < 1e-9);
     }
     let flc = It2Flc::new(FlcConfig::default()).unwrap();
     for (y, c) in flc.consequent_centroids().iter().zip(DEFAULT_CENTRES) {
-        assert!((y.lo - (c - D_SPEC)).abs() < 1e-9 && (y.hi - (c + D_SPEC)).abs() < 1e-9);
+        assert!((y.lo - (c - D_CHECK)).abs() < 1e-9 && (y.hi - (c + D_CHECK)).abs() < 1e-9);
         println!("Y centre {c:+.6}: [{:.15}, {:.15}]", y.lo, y.hi);
     }
 }
@@ -104,7 +105,7 @@ fn asymmetric_set_against_discretised_km() {
     // the paper's set, discretised
     let (dl, dr) = discrete_km(&paper_output_set(0.0), -23.0 / 30.0, 23.0 / 30.0, 200_000);
     assert!(
-        (dl + D_SPEC).abs() < 1e-8 && (dr - D_SPEC).abs() < 1e-8,
+        (dl + D_CHECK).abs() < 1e-8 && (dr - D_CHECK).abs() < 1e-8,
         "{dl} {dr}"
     );
 }

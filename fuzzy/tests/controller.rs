@@ -1,4 +1,4 @@
-//! The sampled three-joint controller (SPEC 1 and 4 timing).
+//! The sampled three-joint controller (docs/model.md 1.1 and 4.2 timing).
 
 use it2_fuzzy::controller::{MODE_FUZZY_PID, MODE_PID};
 use it2_fuzzy::{
@@ -21,7 +21,7 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 }
 
 #[test]
-fn defaults_are_spec() {
+fn defaults_are_the_model_defaults() {
     let p = ControllerParams::default();
     assert_eq!(p.mode, 0);
     assert_eq!(p.alpha, 0.5);
@@ -49,7 +49,7 @@ fn defaults_are_spec() {
 /// joint 2: e = ed = 0 always (tau 0); joint 3: (e, ed) = (0, -0.3) always:
 ///   U = -0.2 every step, tau = 2 (-0.2 + 0.5 I_k), I = 0, -0.02, -0.04, -0.06
 #[test]
-fn integral_advances_as_spec() {
+fn integral_advances_as_in_the_model() {
     let params = ControllerParams {
         alpha: 0.0,
         ku: 2.0,

@@ -1,4 +1,4 @@
-//! Properties of the paper's IT2 fuzzy PD core (SPEC 1.1-1.3).
+//! Properties of the paper's IT2 fuzzy PD core (docs/model.md 1.2-1.5).
 
 use it2_fuzzy::sets::{DEFAULT_CENTRES, paper_negative, paper_output_set, paper_positive};
 use it2_fuzzy::{FlcConfig, It2Flc, It2Fls, Rule, TNorm, Type1Flc, TypeReducer};
@@ -146,7 +146,7 @@ fn nie_tan_monotone_in_e_for_all_alphas() {
     }
 }
 
-/// Characterisation, not a wish: with the exact type reducers the SPEC's controller is *not*
+/// Characterisation, not a wish: with the exact type reducers the model's controller is *not*
 /// monotone in `E` for `alpha >= 0.49` (the rate of yr's fall exceeds yl's rise near the
 /// saturation of the upper memberships; at `alpha = 1` on the axis `E = 0` all lower
 /// firings vanish and `U` has a local extremum). The effect is small at the paper's
@@ -281,7 +281,7 @@ fn saturated_inputs_are_clamped() {
 }
 
 #[test]
-fn rule_base_as_spec() {
+fn rule_base_as_in_the_model() {
     // at alpha = 0 and the corners only one rule fires: R1 (-1,-1) -> Y1, R2 (1,-1) -> Y2,
     // R3 (-1,1) -> Y3, R4 (1,1) -> Y4
     let f = flc(0.0, TypeReducer::KarnikMendel);

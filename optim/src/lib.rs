@@ -1,6 +1,7 @@
 //! Optimisers for tuning the PID-type IT2 fuzzy controllers of Lu & Liu (2016) by
 //! co-simulation: NSGA-II for the two-objective tuning, PSO for the PID baseline and a bounded
-//! Brent search for the 1-D Ku sweep (SPEC section 3). Pure Rust, no `unsafe`, no FFI.
+//! Brent search for the 1-D Ku sweep (docs/model.md sections 3.3, 3.4, 3.6). Pure Rust, no
+//! `unsafe`, no FFI.
 //!
 //! # Pieces
 //! * [`problem`]: the [`Problem`] trait (`n_var`, bounds, `n_obj`, `n_constr`,

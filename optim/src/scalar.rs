@@ -5,7 +5,7 @@
 //! `check_bounds` is off), so a minimum sitting on a bound is found and flagged.
 //!
 //! [`minimize_log`] searches `x in [lo, hi]` on a log scale (in `ln x`), as the Ku search does
-//! (SPEC 3, step 1: Ku in [1, 1000]).
+//! (docs/model.md 3.3, step 1: Ku in [1, 1000]).
 
 use serde::{Deserialize, Serialize};
 
