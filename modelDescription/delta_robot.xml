@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="delta_robot" guid="{51816346-0603-5cc0-bb6e-de2b599a14c6}" description="Delta parallel robot: Codourey&apos;s lumped-mass rigid-body dynamics with viscous and Coulomb friction (Lu &amp; Liu 2016, Eq. 1-7); joint torques in, joint angles, rates and platform position out" author="it2flc-delta project" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="delta_robot" guid="{97b89490-6de4-568f-8c44-a1a71581ff2f}" description="Delta parallel robot: Codourey&apos;s lumped-mass rigid-body dynamics with viscous and Coulomb friction (Lu &amp; Liu 2016, Eq. 1-7); joint torques in, joint angles, rates and platform position out" author="it2flc-delta project" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="delta_robot" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="delta_robot" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false"/>
   <UnitDefinitions>
@@ -64,27 +64,27 @@
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <!-- index 4 -->
-    <ScalarVariable name="q_1" valueReference="3" description="joint angle 1, below the base plane positive" causality="output" variability="continuous">
+    <ScalarVariable name="q_1" valueReference="3" description="joint angle 1, below the base plane positive; Co-Simulation: plus q_noise sensor noise" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
     <!-- index 5 -->
-    <ScalarVariable name="q_2" valueReference="4" description="joint angle 2" causality="output" variability="continuous">
+    <ScalarVariable name="q_2" valueReference="4" description="joint angle 2; Co-Simulation: plus q_noise sensor noise" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
     <!-- index 6 -->
-    <ScalarVariable name="q_3" valueReference="5" description="joint angle 3" causality="output" variability="continuous">
+    <ScalarVariable name="q_3" valueReference="5" description="joint angle 3; Co-Simulation: plus q_noise sensor noise" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
     <!-- index 7 -->
-    <ScalarVariable name="qd_1" valueReference="6" description="joint rate 1" causality="output" variability="continuous">
+    <ScalarVariable name="qd_1" valueReference="6" description="joint rate 1; Co-Simulation: plus qd_noise sensor noise" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 8 -->
-    <ScalarVariable name="qd_2" valueReference="7" description="joint rate 2" causality="output" variability="continuous">
+    <ScalarVariable name="qd_2" valueReference="7" description="joint rate 2; Co-Simulation: plus qd_noise sensor noise" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 9 -->
-    <ScalarVariable name="qd_3" valueReference="8" description="joint rate 3" causality="output" variability="continuous">
+    <ScalarVariable name="qd_3" valueReference="8" description="joint rate 3; Co-Simulation: plus qd_noise sensor noise" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 10 -->
@@ -231,6 +231,18 @@
     <ScalarVariable name="d_stop" valueReference="44" description="joint end stop damping, acting only outside [q_min, q_max]" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad" start="50"/>
     </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="q_noise" valueReference="45" description="standard deviation of the Gaussian noise on the outputs q_i, drawn afresh at each Co-Simulation communication point; Model Exchange outputs stay noise-free; 0: none" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="qd_noise" valueReference="46" description="standard deviation of the Gaussian noise on the outputs qd_i, drawn afresh at each Co-Simulation communication point; Model Exchange outputs stay noise-free; 0: none" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="seed" valueReference="47" description="seed (&gt;= 0) of the sensor noise generator (xoshiro256**), applied at fmi2ExitInitializationMode" causality="parameter" variability="fixed">
+      <Integer start="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -253,12 +265,12 @@
       <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="4" dependencies="35"/>
-      <Unknown index="5" dependencies="36"/>
-      <Unknown index="6" dependencies="37"/>
-      <Unknown index="7" dependencies="38"/>
-      <Unknown index="8" dependencies="39"/>
-      <Unknown index="9" dependencies="40"/>
+      <Unknown index="4" dependencies="35 46 48"/>
+      <Unknown index="5" dependencies="36 46 48"/>
+      <Unknown index="6" dependencies="37 46 48"/>
+      <Unknown index="7" dependencies="38 47 48"/>
+      <Unknown index="8" dependencies="39 47 48"/>
+      <Unknown index="9" dependencies="40 47 48"/>
       <Unknown index="10"/>
       <Unknown index="11"/>
       <Unknown index="12"/>

@@ -133,3 +133,47 @@ def test_fmu_state_round_trip(plant_fmu):
     s.fmu.setFMUstate(st)
     assert run() == first
     s.close()
+
+
+# Sensor noise (docs/model.md section 2.6): the robustness scenario's levels (section 3.7).
+NOISE = {"q_noise": 2e-4, "qd_noise": 2e-2}
+
+
+def run_cs(plant_fmu, **start):
+    """1 s of the unpowered robot in Co-Simulation, 1 ms steps, outputs at every step."""
+    return simulate_fmu(str(plant_fmu), fmi_type="CoSimulation", stop_time=1.0, step_size=1e-3,
+                        output_interval=1e-3, start_values=start,
+                        output=STATES + ["x", "y", "z"])
+
+
+def same_bits(a, b, names):
+    return all(a[n].tobytes() == b[n].tobytes() for n in names)
+
+
+def test_sensor_noise_is_reproducible_from_its_seed(plant_fmu):
+    a = run_cs(plant_fmu, **NOISE, seed=7)
+    b = run_cs(plant_fmu, **NOISE, seed=7)
+    c = run_cs(plant_fmu, **NOISE, seed=8)
+    clean = run_cs(plant_fmu)
+    assert same_bits(a, b, STATES + ["x", "y", "z"])
+    for n in STATES:
+        assert np.count_nonzero(a[n] == c[n]) == 0, n
+    # Only the measurement is noisy: the state (and so x, y, z) is the noise-free run's.
+    assert same_bits(a, clean, ["x", "y", "z"])
+    for n in STATES:
+        want = NOISE["q_noise"] if n.startswith("q_") else NOISE["qd_noise"]
+        e = a[n] - clean[n]
+        std = np.std(e, ddof=1)
+        print(f"{n}: noise std {std:.4e} ({std / want:.4f} of {want:g}), mean {np.mean(e):.2e}")
+        assert abs(std / want - 1.0) < 0.10, (n, std)
+
+
+def test_noise_free_default_is_unchanged(plant_fmu):
+    default = run_cs(plant_fmu)
+    explicit = run_cs(plant_fmu, q_noise=0.0, qd_noise=0.0, seed=7)
+    assert same_bits(default, explicit, STATES + ["x", "y", "z"])
+    # Model Exchange outputs are the state, whatever the noise parameters.
+    me = [simulate_fmu(str(plant_fmu), fmi_type="ModelExchange", solver="CVode", stop_time=0.5,
+                       output_interval=1e-3, start_values=start, output=STATES)
+          for start in ({}, {**NOISE, "seed": 7})]
+    assert same_bits(me[0], me[1], STATES)

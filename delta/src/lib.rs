@@ -42,6 +42,7 @@ pub mod dynamics;
 pub mod kinematics;
 pub mod params;
 pub mod plant;
+pub mod sensor;
 pub mod stops;
 pub mod trajectory;
 

@@ -16,12 +16,21 @@
 //!   state as it was. In Model Exchange such a trial state of the importer's integrator
 //!   (`fmi2SetContinuousStates`, `fmi2GetDerivatives`) is `fmi2Discard`, so that the
 //!   integrator can shorten its step.
+//! - Sensor noise (docs/model.md section 2.6): with `q_noise` or `qd_noise` > 0 the Co-Simulation
+//!   outputs `q_i`, `qd_i` are a reading of [`delta::sensor::SensorNoise`], six fresh samples of
+//!   the generator seeded from `seed` at each communication point (`fmi2ExitInitializationMode`
+//!   and each successful `fmi2DoStep`), held until the next one. The generator and the reading
+//!   are part of the model, so FMU states restore them; `fmi2Reset` starts from the start values
+//!   and `fmi2ExitInitializationMode` re-seeds. Model Exchange outputs are the state: the first
+//!   Model Exchange call (`fmi2SetTime`, `fmi2Get/SetContinuousStates`, `fmi2GetDerivatives`)
+//!   drops the reading, and none is drawn after it.
 
+use delta::sensor::{SensorNoise, StandardNormal};
 use delta::{EndStops, Plant, PlantState, RobotParams};
 use fmi2_export::{Fmi2Model, ModelError, ModelInfo, ModelResult, VarSpec};
 use serde::{Deserialize, Serialize};
 
-use crate::vars::{FIRST_ROBOT_PARAM, FIRST_STOP_PARAM, Vr};
+use crate::vars::{FIRST_NOISE_PARAM, FIRST_ROBOT_PARAM, FIRST_STOP_PARAM, Vr};
 
 /// The plant FMU's model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -31,6 +40,15 @@ pub struct DeltaRobot {
     qd0: [f64; 3],
     tau: [f64; 3],
     initialized: bool,
+    /// The sensor noise levels `q_noise`, `qd_noise`.
+    noise: SensorNoise,
+    /// `seed` (>= 0): the noise generator starts from it at `fmi2ExitInitializationMode`.
+    seed: i32,
+    /// The noise generator (its state is part of the FMU state).
+    normal: StandardNormal,
+    /// The noisy outputs `[q_1..3, qd_1..3]` of the current communication point; `None`: the
+    /// outputs are the state (no noise, before initialization ends, or Model Exchange).
+    reading: Option<[f64; 6]>,
     /// Forward kinematics of the current state, computed once per state (x, y, z are read
     /// together after every step).
     #[serde(skip)]
@@ -57,6 +75,20 @@ impl DeltaRobot {
             }
         };
         Ok(x[axis])
+    }
+
+    /// A new reading of the state at a communication point, `None` without noise.
+    fn read_sensors(&mut self) -> Option<[f64; 6]> {
+        (!self.noise.is_off()).then(|| self.noise.measure(&self.plant.state, &mut self.normal))
+    }
+
+    /// Model Exchange: the outputs are the state (the importer integrates the true state).
+    fn drop_reading(&mut self) {
+        self.reading = None;
+    }
+
+    fn noise_param_name(v: Vr) -> &'static str {
+        SensorNoise::NAMES[v as usize - FIRST_NOISE_PARAM as usize]
     }
 
     fn robot_param_name(v: Vr) -> &'static str {
@@ -92,6 +124,10 @@ impl Fmi2Model for DeltaRobot {
             qd0: [0.0; 3],
             tau: [0.0; 3],
             initialized: false,
+            noise: SensorNoise::NONE,
+            seed: 0,
+            normal: StandardNormal::new(0),
+            reading: None,
             platform: None,
         }
     }
@@ -101,8 +137,14 @@ impl Fmi2Model for DeltaRobot {
         let s = &self.plant.state;
         Ok(match v {
             Vr::Tau1 | Vr::Tau2 | Vr::Tau3 => self.tau[v as usize - Vr::Tau1 as usize],
-            Vr::Q1 | Vr::Q2 | Vr::Q3 => s.q[v as usize - Vr::Q1 as usize],
-            Vr::Qd1 | Vr::Qd2 | Vr::Qd3 => s.qd[v as usize - Vr::Qd1 as usize],
+            Vr::Q1 | Vr::Q2 | Vr::Q3 | Vr::Qd1 | Vr::Qd2 | Vr::Qd3 => {
+                let i = v as usize - Vr::Q1 as usize;
+                match &self.reading {
+                    Some(reading) => reading[i],
+                    None if i < 3 => s.q[i],
+                    None => s.qd[i - 3],
+                }
+            }
             Vr::X | Vr::Y | Vr::Z => self.platform(v as usize - Vr::X as usize)?,
             Vr::DerQ1 | Vr::DerQ2 | Vr::DerQ3 => s.qd[v as usize - Vr::DerQ1 as usize],
             Vr::DerQd1 | Vr::DerQd2 | Vr::DerQd3 => {
@@ -112,6 +154,9 @@ impl Fmi2Model for DeltaRobot {
             Vr::Q01 | Vr::Q02 | Vr::Q03 => self.q0[v as usize - Vr::Q01 as usize],
             Vr::Qd01 | Vr::Qd02 | Vr::Qd03 => self.qd0[v as usize - Vr::Qd01 as usize],
             Vr::HMax => self.plant.h_max,
+            Vr::QNoise => self.noise.q_std,
+            Vr::QdNoise => self.noise.qd_std,
+            Vr::Seed => return Err(err("seed is an Integer variable")),
             Vr::QMin | Vr::QMax | Vr::KStop | Vr::DStop => self
                 .plant
                 .stops
@@ -146,6 +191,14 @@ impl Fmi2Model for DeltaRobot {
                 }
                 self.plant.h_max = x;
             }
+            Vr::QNoise | Vr::QdNoise => {
+                SensorNoise::check(Self::noise_param_name(v), x).map_err(err)?;
+                match v {
+                    Vr::QNoise => self.noise.q_std = x,
+                    _ => self.noise.qd_std = x,
+                }
+            }
+            Vr::Seed => return Err(err("seed is an Integer variable")),
             Vr::Q1 | Vr::Q2 | Vr::Q3 | Vr::Qd1 | Vr::Qd2 | Vr::Qd3 | Vr::X | Vr::Y | Vr::Z => {
                 return Err(err("outputs are computed; set q0_i / qd0_i instead"));
             }
@@ -167,6 +220,24 @@ impl Fmi2Model for DeltaRobot {
         Ok(())
     }
 
+    fn get_integer(&mut self, r: u32) -> ModelResult<i32> {
+        match Vr::from_vr(r) {
+            Some(Vr::Seed) => Ok(self.seed),
+            _ => Err(err(format!("no Integer variable with value reference {r}"))),
+        }
+    }
+
+    fn set_integer(&mut self, r: u32, x: i32) -> ModelResult {
+        match Vr::from_vr(r) {
+            Some(Vr::Seed) if x < 0 => Err(err(format!("seed = {x} must be >= 0"))),
+            Some(Vr::Seed) => {
+                self.seed = x;
+                Ok(())
+            }
+            _ => Err(err(format!("no Integer variable with value reference {r}"))),
+        }
+    }
+
     fn exit_initialization(&mut self) -> ModelResult {
         let state = PlantState {
             q: self.q0,
@@ -180,6 +251,10 @@ impl Fmi2Model for DeltaRobot {
         })?;
         self.initialized = true;
         self.platform = None;
+        // The first communication point: the stream starts from `seed` (set_integer refuses a
+        // negative one).
+        self.normal = StandardNormal::new(u64::from(self.seed.unsigned_abs()));
+        self.reading = self.read_sensors();
         Ok(())
     }
 
@@ -187,10 +262,17 @@ impl Fmi2Model for DeltaRobot {
         self.platform = None;
         self.plant
             .do_step(self.tau, h)
-            .map_err(|e| err(format!("step from t = {t} s failed: {e}")))
+            .map_err(|e| err(format!("step from t = {t} s failed: {e}")))?;
+        self.reading = self.read_sensors();
+        Ok(())
+    }
+
+    fn set_time(&mut self, _t: f64) {
+        self.drop_reading();
     }
 
     fn continuous_states(&mut self, x: &mut [f64]) -> ModelResult {
+        self.drop_reading();
         x.copy_from_slice(&self.plant.state.to_array());
         Ok(())
     }
@@ -199,6 +281,7 @@ impl Fmi2Model for DeltaRobot {
         let mut a = [0.0; 6];
         a.copy_from_slice(x);
         let state = PlantState::from_array(a);
+        self.drop_reading();
         // A trial state of the importer's integrator outside the workspace: fmi2Discard, so
         // that the integrator can shorten its step (FMI 2.0 section 2.1.3).
         self.plant
@@ -210,6 +293,7 @@ impl Fmi2Model for DeltaRobot {
     }
 
     fn derivatives(&mut self, dx: &mut [f64]) -> ModelResult {
+        self.drop_reading();
         let d = self
             .plant
             .derivatives(&self.plant.state, self.tau)
@@ -230,6 +314,13 @@ impl Fmi2Model for DeltaRobot {
             || !self.tau.iter().all(|t| t.is_finite())
         {
             return Err(err("invalid h_max or torque"));
+        }
+        self.noise.validate().map_err(err)?;
+        if self.seed < 0 || !self.normal.is_valid() {
+            return Err(err("invalid seed or noise generator state"));
+        }
+        if !self.reading.iter().flatten().all(|x| x.is_finite()) {
+            return Err(err("non-finite sensor reading"));
         }
         if self.initialized {
             self.plant.check_state(&self.plant.state).map_err(err)?;

@@ -13,7 +13,8 @@ const fn torque(name: &'static str, description: &'static str) -> VarSpec {
 }
 
 /// A state that is also an output: no direct dependency on any input (ModelStructure
-/// `dependencies=""`, as the Reference FMUs write states), its initial value from a parameter.
+/// `dependencies=""`, as the Reference FMUs write states), its initial value from a parameter
+/// and, in Co-Simulation, the sensor noise (docs/model.md section 2.6).
 const fn state(
     name: &'static str,
     unit: &'static str,
@@ -78,12 +79,12 @@ variables! {
         Tau1 => torque("tau_1", "joint torque 1 (joint side)"),
         Tau2 => torque("tau_2", "joint torque 2 (joint side)"),
         Tau3 => torque("tau_3", "joint torque 3 (joint side)"),
-        Q1 => state("q_1", "rad", &["q0_1"], "joint angle 1, below the base plane positive"),
-        Q2 => state("q_2", "rad", &["q0_2"], "joint angle 2"),
-        Q3 => state("q_3", "rad", &["q0_3"], "joint angle 3"),
-        Qd1 => state("qd_1", "rad/s", &["qd0_1"], "joint rate 1"),
-        Qd2 => state("qd_2", "rad/s", &["qd0_2"], "joint rate 2"),
-        Qd3 => state("qd_3", "rad/s", &["qd0_3"], "joint rate 3"),
+        Q1 => state("q_1", "rad", &["q0_1", "q_noise", "seed"], "joint angle 1, below the base plane positive; Co-Simulation: plus q_noise sensor noise"),
+        Q2 => state("q_2", "rad", &["q0_2", "q_noise", "seed"], "joint angle 2; Co-Simulation: plus q_noise sensor noise"),
+        Q3 => state("q_3", "rad", &["q0_3", "q_noise", "seed"], "joint angle 3; Co-Simulation: plus q_noise sensor noise"),
+        Qd1 => state("qd_1", "rad/s", &["qd0_1", "qd_noise", "seed"], "joint rate 1; Co-Simulation: plus qd_noise sensor noise"),
+        Qd2 => state("qd_2", "rad/s", &["qd0_2", "qd_noise", "seed"], "joint rate 2; Co-Simulation: plus qd_noise sensor noise"),
+        Qd3 => state("qd_3", "rad/s", &["qd0_3", "qd_noise", "seed"], "joint rate 3; Co-Simulation: plus qd_noise sensor noise"),
         X => position("x", "platform centre x (forward kinematics)"),
         Y => position("y", "platform centre y"),
         Z => position("z", "platform centre z (below the base: negative)"),
@@ -120,16 +121,23 @@ variables! {
         QMax => param("q_max", STOPS.q_max, "rad", "joint end stop: upper limit of every joint angle (85 deg, arms hanging down)"),
         KStop => param("k_stop", STOPS.k_stop, "N.m/rad", "joint end stop stiffness, acting only outside [q_min, q_max]"),
         DStop => param("d_stop", STOPS.d_stop, "N.m.s/rad", "joint end stop damping, acting only outside [q_min, q_max]"),
+        QNoise => param("q_noise", 0.0, "rad", "standard deviation of the Gaussian noise on the outputs q_i, drawn afresh at each Co-Simulation communication point; Model Exchange outputs stay noise-free; 0: none"),
+        QdNoise => param("qd_noise", 0.0, "rad/s", "standard deviation of the Gaussian noise on the outputs qd_i, drawn afresh at each Co-Simulation communication point; Model Exchange outputs stay noise-free; 0: none"),
+        Seed => VarSpec::integer("seed", PAR).start_int(0).description("seed (>= 0) of the sensor noise generator (xoshiro256**), applied at fmi2ExitInitializationMode"),
     }
 }
 
 /// The default end stops (the start values of `q_min` .. `d_stop`).
 const STOPS: delta::EndStops = delta::EndStops::DEFAULT;
 
-/// The row of the first robot parameter (`R_base`); the 16 of the SPEC 2.2 table follow in
-/// [`delta::RobotParams::NAMES`] order.
+/// The row of the first robot parameter (`R_base`); the 16 of the docs/model.md section 2.3
+/// table follow in [`delta::RobotParams::NAMES`] order.
 pub const FIRST_ROBOT_PARAM: Vr = Vr::RBase;
 
 /// The row of the first end-stop parameter (`q_min`); the four follow in
 /// [`delta::EndStops::NAMES`] order.
 pub const FIRST_STOP_PARAM: Vr = Vr::QMin;
+
+/// The row of the first sensor-noise parameter (`q_noise`); the two follow in
+/// [`delta::sensor::SensorNoise::NAMES`] order.
+pub const FIRST_NOISE_PARAM: Vr = Vr::QNoise;

@@ -468,7 +468,8 @@ fn check(cfg: &SweepConfig) -> Result<()> {
 }
 
 /// Runs the sweep (alphas in parallel, each alpha's runs in order, so the result does not
-/// depend on the number of threads) and writes sweep.csv, sweep.json and the figures.
+/// depend on the number of threads) and writes sweep.csv, sweep.json and the figures. `e`
+/// should simulate every run to the end (no ITAE early stop): a stopped run counts as failed.
 pub fn run(e: &Evaluator, cfg: &SweepConfig, common: &Common) -> Result<SweepResult> {
     let start = std::time::Instant::now();
     check(cfg)?;
