@@ -51,6 +51,9 @@ pub use nalgebra;
 pub use dynamics::{DynamicTerms, Dynamics, DynamicsError};
 pub use kinematics::{Configuration, Kinematics, KinematicsError, Target, Unreachability};
 pub use params::{ParamError, RobotParams, TRAJECTORY_START, UnknownParam};
-pub use plant::{DEFAULT_H_MAX, DEFAULT_Q0, Plant, PlantError, PlantState, sub_steps};
+pub use plant::{
+    DEFAULT_H_MAX, DEFAULT_Q0, H_MAX_FLOOR, MAX_SUB_STEPS, Plant, PlantError, PlantState,
+    check_h_max, sub_steps,
+};
 pub use stops::EndStops;
 pub use trajectory::{JointReference, PaperTrajectory, PlatformReference};

@@ -32,8 +32,15 @@ pub const DEFAULT_H_MAX: f64 = 1e-3;
 /// (0, 0, -0.6769) m with the default geometry (docs/model.md 4.1).
 pub const DEFAULT_Q0: f64 = 0.312_066_628_811_653_6;
 
-/// Upper bound on the number of RK4 sub-steps of one [`Plant::do_step`].
-pub const MAX_SUB_STEPS: u64 = 1 << 32;
+/// The smallest accepted internal step bound `h_max` (s). Below it RK4's truncation error on
+/// this model is far under the rounding of the state (README, accuracy table), and a 1 ms
+/// communication step already takes 1,000 sub-steps.
+pub const H_MAX_FLOOR: f64 = 1e-6;
+
+/// Most RK4 sub-steps one [`Plant::do_step`] may take: 100,000, about 0.1 s of work, so that no
+/// call runs unbounded (with the default `h_max` a step of up to 100 s). A longer step is refused
+/// with the numbers, before any work.
+pub const MAX_SUB_STEPS: u64 = 100_000;
 
 /// The continuous state of the plant.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -93,12 +100,24 @@ pub enum PlantError {
         /// `"tau"`, `"qd"`, `"qdd"`, `"q"` ...
         what: &'static str,
     },
-    /// Invalid communication step `h` or step bound `h_max`.
-    InvalidStep {
+    /// The communication step `h` is negative or not finite.
+    InvalidStepSize {
+        /// Communication step (s).
+        h: f64,
+    },
+    /// The internal step bound `h_max` is not finite or below [`H_MAX_FLOOR`].
+    InvalidStepBound {
+        /// Internal step bound (s).
+        h_max: f64,
+    },
+    /// The step would need more than [`MAX_SUB_STEPS`] RK4 sub-steps.
+    TooManySubSteps {
         /// Communication step (s).
         h: f64,
         /// Internal step bound (s).
         h_max: f64,
+        /// Sub-steps it would need.
+        n: f64,
     },
     /// Invalid parameters.
     Params(ParamError),
@@ -118,10 +137,20 @@ impl fmt::Display for PlantError {
                 "inertia matrix A(q) is not positive definite at q = {q:?} rad"
             ),
             PlantError::NonFinite { what } => write!(f, "{what} is not finite"),
-            PlantError::InvalidStep { h, h_max } => write!(
+            PlantError::InvalidStepSize { h } => write!(
                 f,
-                "invalid step: communication step h = {h} s must be finite and >= 0, h_max = \
-                 {h_max} s finite and > 0, and h / h_max <= {MAX_SUB_STEPS}"
+                "the communication step h = {h:?} s must be finite and >= 0"
+            ),
+            PlantError::InvalidStepBound { h_max } => write!(
+                f,
+                "h_max = {h_max:?} s must be finite and at least {H_MAX_FLOOR:?} s (the floor \
+                 that bounds the work of one step)"
+            ),
+            PlantError::TooManySubSteps { h, h_max, n } => write!(
+                f,
+                "a step of h = {h:?} s needs {n:.0} RK4 sub-steps of at most h_max = {h_max:?} \
+                 s, more than the {MAX_SUB_STEPS} one step may take: use shorter communication \
+                 steps or a larger h_max"
             ),
             PlantError::Params(e) => e.fmt(f),
         }
@@ -182,18 +211,28 @@ impl Default for Plant {
     }
 }
 
+/// Checks an internal step bound: finite and at least [`H_MAX_FLOOR`].
+pub fn check_h_max(h_max: f64) -> Result<(), PlantError> {
+    if h_max.is_finite() && h_max >= H_MAX_FLOOR {
+        Ok(())
+    } else {
+        Err(PlantError::InvalidStepBound { h_max })
+    }
+}
+
 /// Number of equal sub-steps for a communication step `h`: `ceil(h / h_max - 1e-12)`, at least
-/// 1 for `h > 0`, 0 for `h = 0`.
+/// 1 for `h > 0`, 0 for `h = 0`; at most [`MAX_SUB_STEPS`].
 pub fn sub_steps(h: f64, h_max: f64) -> Result<u64, PlantError> {
-    if !(h.is_finite() && h >= 0.0 && h_max.is_finite() && h_max > 0.0) {
-        return Err(PlantError::InvalidStep { h, h_max });
+    check_h_max(h_max)?;
+    if !(h.is_finite() && h >= 0.0) {
+        return Err(PlantError::InvalidStepSize { h });
     }
     if h == 0.0 {
         return Ok(0);
     }
     let n = (h / h_max - 1e-12).ceil().max(1.0);
     if n > MAX_SUB_STEPS as f64 {
-        return Err(PlantError::InvalidStep { h, h_max });
+        return Err(PlantError::TooManySubSteps { h, h_max, n });
     }
     Ok(n as u64)
 }
@@ -215,7 +254,7 @@ impl Plant {
     ) -> Result<Self, PlantError> {
         params.validate()?;
         stops.validate()?;
-        sub_steps(h_max, h_max)?;
+        check_h_max(h_max)?;
         let plant = Self {
             params,
             stops,

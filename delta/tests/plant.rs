@@ -208,7 +208,7 @@ fn leaving_the_workspace_is_an_error_and_keeps_the_state() {
     p.h_max = 0.0;
     assert!(matches!(
         p.do_step([0.0; 3], 1e-3),
-        Err(PlantError::InvalidStep { .. })
+        Err(PlantError::InvalidStepBound { .. })
     ));
     // an invalid state is reported by derivatives and platform_position, without NaN
     let bad = PlantState::at_rest([2.8, 0.3, 0.3]);
@@ -275,4 +275,52 @@ fn tracking_the_paper_trajectory_with_ideal_torque() {
     }
     println!("max tracking error with feed-forward after 1 s: {worst:.3e} rad");
     assert!(worst < 1e-4);
+}
+
+#[test]
+fn every_step_does_bounded_work_and_says_which_bound_it_refuses() {
+    // Bounded by count, not by a clock: the times are printed, not asserted.
+    use std::time::Instant;
+    let start = Instant::now();
+    // h_max below the floor: refused by the constructor and by a step, naming the floor.
+    let e = Plant::new(RobotParams::default(), PlantState::default(), 1e-9).unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.contains("h_max = 1e-9 s") && text.contains("1e-6"),
+        "{text}"
+    );
+    let mut p = Plant {
+        h_max: 1e-300,
+        ..Plant::default()
+    };
+    let before = p.clone();
+    let text = p.do_step([0.0; 3], 1e-3).unwrap_err().to_string();
+    assert!(text.contains("h_max = 1e-300 s"), "short numbers: {text}");
+    assert!(text.len() < 200, "{text}");
+    assert_eq!(p, before);
+    // A communication step that would need more than MAX_SUB_STEPS sub-steps.
+    let mut p = Plant::default();
+    let text = p.do_step([0.0; 3], 1e4).unwrap_err().to_string();
+    assert!(
+        text.contains("h = 10000.0 s")
+            && text.contains("10000000 RK4 sub-steps")
+            && text.contains(&delta::MAX_SUB_STEPS.to_string()),
+        "{text}"
+    );
+    assert_eq!(p, Plant::default());
+    // The largest allowed step at the floor is still quick.
+    let mut p = Plant {
+        h_max: delta::H_MAX_FLOOR,
+        ..Plant::default()
+    };
+    let h = delta::H_MAX_FLOOR * delta::MAX_SUB_STEPS as f64;
+    let t = Instant::now();
+    p.do_step([0.0; 3], h).unwrap();
+    let one_call = t.elapsed();
+    assert!(p.do_step([0.0; 3], h * 1.01).is_err());
+    eprintln!(
+        "largest step at the floor ({h} s in 100,000 sub-steps): {one_call:?}; the whole test \
+         {:?}",
+        start.elapsed()
+    );
 }

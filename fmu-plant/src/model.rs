@@ -5,7 +5,9 @@
 //!   lengths or masses, rods too short to reach, ...) and the initial state (inside the
 //!   workspace, not singular), else `fmi2Error`.
 //! - Co-Simulation: `fmi2DoStep(t, h)` holds `tau` over the step and integrates with
-//!   `ceil(h / h_max)` RK4 sub-steps ([`delta::Plant::do_step`]).
+//!   `ceil(h / h_max)` RK4 sub-steps ([`delta::Plant::do_step`]); `h_max` is at least
+//!   [`delta::H_MAX_FLOOR`] and one step at most [`delta::MAX_SUB_STEPS`] sub-steps, so that
+//!   every call does bounded work (longer steps are fmi2Error with the numbers).
 //! - Model Exchange: states `[q_1, q_2, q_3, qd_1, qd_2, qd_3]`, derivatives from the forward
 //!   dynamics at the current state and torque.
 //! - Joint end stops (`q_min`, `q_max`, `k_stop`, `d_stop`; [`delta::EndStops`]) act in both
@@ -186,9 +188,9 @@ impl Fmi2Model for DeltaRobot {
                 self.plant.state.qd = self.qd0;
             }
             Vr::HMax => {
-                if x.is_nan() || x <= 0.0 {
-                    return Err(err(format!("h_max = {x} s must be positive")));
-                }
+                // At least delta::H_MAX_FLOOR: with delta::MAX_SUB_STEPS per step, every
+                // fmi2DoStep does bounded work.
+                delta::check_h_max(x).map_err(err)?;
                 self.plant.h_max = x;
             }
             Vr::QNoise | Vr::QdNoise => {
@@ -309,11 +311,13 @@ impl Fmi2Model for DeltaRobot {
     fn check_restored(&self) -> ModelResult {
         self.plant.params.validate().map_err(err)?;
         self.plant.stops.validate().map_err(err)?;
-        if self.plant.h_max.is_nan()
-            || self.plant.h_max <= 0.0
-            || !self.tau.iter().all(|t| t.is_finite())
-        {
-            return Err(err("invalid h_max or torque"));
+        delta::check_h_max(self.plant.h_max).map_err(err)?;
+        if let Some(i) = self.tau.iter().position(|t| !t.is_finite()) {
+            return Err(err(format!(
+                "tau_{} = {:?} is not finite",
+                i + 1,
+                self.tau[i]
+            )));
         }
         self.noise.validate().map_err(err)?;
         if self.seed < 0 || !self.normal.is_valid() {

@@ -338,3 +338,35 @@ fn end_stop_parameters_are_read_written_and_checked_naming_them() {
         fmu.last_message()
     );
 }
+
+#[test]
+fn every_do_step_does_bounded_work_and_the_refusal_says_which_bound() {
+    // The inputs that made one fmi2DoStep run for seconds to hours: an h_max of 1e-9, 1e-12 or
+    // 1e-300 s, and a 10,000 s step. Each is refused at once, naming the bound and the numbers
+    // in short form.
+    for h_max in [1e-9, 1e-12, 1e-300] {
+        let mut fmu = InProcess::<DeltaRobot>::instantiate(true, true).unwrap();
+        assert_eq!(
+            fmu.set_real(&[Vr::HMax as u32], &[h_max]),
+            Fmi2Status::Error
+        );
+        let m = fmu.last_message();
+        assert!(
+            m.contains(&format!("h_max = {h_max:?} s")) && m.contains("at least 1e-6 s"),
+            "{m}"
+        );
+        assert!(m.len() < 300, "one short message: {m}");
+    }
+    let mut fmu = InProcess::<DeltaRobot>::instantiate(true, true).unwrap();
+    assert_eq!(fmu.initialize(), Fmi2Status::Ok);
+    assert_eq!(fmu.do_step(0.0, 1e4), Fmi2Status::Error);
+    let m = fmu.last_message();
+    assert!(
+        m.contains("h = 10000.0 s") && m.contains("10000000 RK4 sub-steps") && m.contains("100000"),
+        "{m}"
+    );
+    // After the error the instance is usable again through fmi2Reset (FMI 2.0 error state).
+    assert_eq!(fmu.reset(), Fmi2Status::Ok);
+    assert_eq!(fmu.initialize(), Fmi2Status::Ok);
+    assert_eq!(fmu.do_step(0.0, 1e-3), Fmi2Status::Ok);
+}

@@ -335,7 +335,10 @@ fn simulate(args: &SystemArgs, out: &Path) -> Result<bool> {
     let mut runner = Runner::new(Arc::clone(&system))?;
     let run = runner.run(&[], &mut |_, _| StepControl::Continue);
     output::write_csv(out, &run.columns, &run.data)?;
-    let objectives = ObjectiveColumns::find(&run.columns).map(|c| objectives::compute(&run, &c));
+    // A run that did not reach its stop time has no objectives: its partial sums are no score.
+    let objectives = ObjectiveColumns::find(&run.columns)
+        .filter(|_| run.complete)
+        .map(|c| objectives::compute(&run, &c));
     let rows = run.n_rows();
     let summary = Summary {
         complete: run.complete,
@@ -365,9 +368,8 @@ fn simulate(args: &SystemArgs, out: &Path) -> Result<bool> {
         );
     }
     if let Some(o) = objectives {
-        let partial = if run.complete { "" } else { " (partial run)" };
-        println!("f1 (ITAE)        = {:.6}{partial}", o.f1);
-        println!("f2 (mean |tau|)  = {:.6} N m{partial}", o.f2);
+        println!("f1 (ITAE)        = {:.6}", o.f1);
+        println!("f2 (mean |tau|)  = {:.6} N m", o.f2);
         println!(
             "RMSE per joint   = {:.6e} {:.6e} {:.6e} rad",
             o.rmse[0], o.rmse[1], o.rmse[2]
