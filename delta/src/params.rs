@@ -171,20 +171,23 @@ impl fmt::Display for ParamError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ParamError::NotFinite { name, value } => {
-                write!(f, "parameter {name} = {value} is not a finite number")
+                write!(f, "parameter {name} = {value:?} is not a finite number")
             }
             ParamError::NotPositive { name, value } => {
-                write!(f, "parameter {name} = {value} must be > 0")
+                write!(f, "parameter {name} = {value:?} must be > 0")
             }
             ParamError::Negative { name, value } => {
-                write!(f, "parameter {name} = {value} must be >= 0")
+                write!(f, "parameter {name} = {value:?} must be >= 0")
             }
             ParamError::OutOfRange {
                 name,
                 value,
                 min,
                 max,
-            } => write!(f, "parameter {name} = {value} must lie in [{min}, {max}]"),
+            } => write!(
+                f,
+                "parameter {name} = {value:?} must lie in [{min:?}, {max:?}]"
+            ),
             ParamError::NoWorkspace {
                 distance,
                 l_arm,
@@ -216,7 +219,7 @@ impl fmt::Display for ParamError {
             }
             ParamError::EmptyStopRange { q_min, q_max } => write!(
                 f,
-                "parameters q_min = {q_min} rad and q_max = {q_max} rad: the joint end stops \
+                "parameters q_min = {q_min:?} rad and q_max = {q_max:?} rad: the joint end stops \
                  need q_min < q_max"
             ),
         }

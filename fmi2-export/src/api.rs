@@ -593,7 +593,7 @@ getter!(
             if x.is_finite() {
                 Ok(x)
             } else {
-                Err(crate::ModelError::error(format!("value {x} is not finite")))
+                Err(crate::ModelError::error(format!("value {x:?} is not finite")))
             }
         })
     }
@@ -683,7 +683,7 @@ setter!(
         if v.is_finite() {
             inst.model.set_real(vr, v)
         } else {
-            Err(crate::ModelError::error(format!("value {v} is not finite")))
+            Err(crate::ModelError::error(format!("value {v:?} is not finite")))
         }
     }
 );
@@ -852,7 +852,7 @@ pub unsafe fn set_fmu_state<M: Fmi2Model>(c: Fmi2Component, fmu_state: Fmi2FmuSt
             let saved = saved_state::<M>(inst, fmu_state)?;
             let (model, layer) = (saved.model.clone(), saved.layer.clone());
             restore(inst, model, &layer)?;
-            inst.log_event(&format!("FMU state restored at t = {}", inst.time));
+            inst.log_event(&format!("FMU state restored at t = {:?}", inst.time));
             Ok(Fmi2Status::Ok)
         })
     }
@@ -1112,10 +1112,10 @@ pub unsafe fn set_time<M: Fmi2Model>(c: Fmi2Component, time: Fmi2Real) -> Fmi2St
         call::<M>(
             c,
             Function::SetTime,
-            || format!("time={time}"),
+            || format!("time={time:?}"),
             |inst| {
                 if !time.is_finite() {
-                    return Err(Failure::error(format!("time {time} is not finite")));
+                    return Err(Failure::error(format!("time {time:?} is not finite")));
                 }
                 inst.time = time;
                 inst.model.set_time(time);
@@ -1355,17 +1355,22 @@ pub unsafe fn do_step<M: Fmi2Model>(
         call::<M>(
             c,
             Function::DoStep,
-            || format!("t={t}, h={h}"),
+            || format!("t={t:?}, h={h:?}"),
             |inst| {
-                if !(t.is_finite() && h.is_finite() && h > 0.0) {
+                if !t.is_finite() {
                     return Err(Failure::error(format!(
-                        "currentCommunicationPoint {t} and communicationStepSize {h} must be finite, the step positive"
+                        "currentCommunicationPoint {t:?} is not finite"
+                    )));
+                }
+                if !(h.is_finite() && h > 0.0) {
+                    return Err(Failure::error(format!(
+                        "communicationStepSize {h:?} must be finite and positive"
                     )));
                 }
                 let tol = TIME_TOLERANCE * inst.time.abs().max(1.0);
                 if (t - inst.time).abs() > tol {
                     return Err(Failure::error(format!(
-                        "currentCommunicationPoint {t} is not the current time {} of the instance",
+                        "currentCommunicationPoint {t:?} is not the current time {:?} of the instance",
                         inst.time
                     )));
                 }
@@ -1373,7 +1378,7 @@ pub unsafe fn do_step<M: Fmi2Model>(
                     && t + h > stop + TIME_TOLERANCE * stop.abs().max(1.0)
                 {
                     return Err(Failure::error(format!(
-                        "step to {} passes the stop time {stop} of fmi2SetupExperiment",
+                        "step to {:?} passes the stop time {stop:?} of fmi2SetupExperiment",
                         t + h
                     )));
                 }
@@ -1387,7 +1392,7 @@ pub unsafe fn do_step<M: Fmi2Model>(
                         inst.terminate_requested = true;
                         Err(Failure {
                             status: Fmi2Status::Discard,
-                            message: format!("step at t = {t} discarded: {message}"),
+                            message: format!("step at t = {t:?} discarded: {message}"),
                         })
                     }
                     Err(e) => Err(Failure::from(e)),

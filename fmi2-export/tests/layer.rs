@@ -408,11 +408,16 @@ fn null_pointers_unknown_references_and_bad_values_are_errors_with_messages() {
                 |c| fmi2SetReal(c, [VR_X0].as_ptr(), 1, [3.0].as_ptr()),
             ),
             ("is not the current time", |c| fmi2DoStep(c, 0.5, 0.1, 0)),
-            ("must be finite, the step positive", |c| {
-                fmi2DoStep(c, 0.0, -0.1, 0)
-            }),
-            ("must be finite, the step positive", |c| {
-                fmi2DoStep(c, 0.0, f64::NAN, 0)
+            (
+                "communicationStepSize -0.1 must be finite and positive",
+                |c| fmi2DoStep(c, 0.0, -0.1, 0),
+            ),
+            (
+                "communicationStepSize NaN must be finite and positive",
+                |c| fmi2DoStep(c, 0.0, f64::NAN, 0),
+            ),
+            ("currentCommunicationPoint inf is not finite", |c| {
+                fmi2DoStep(c, f64::INFINITY, 1e-3, 0)
             }),
             ("argument FMUstate is NULL", |c| {
                 fmi2GetFMUstate(c, null_mut())
@@ -553,7 +558,7 @@ fn logging_categories_are_honoured() {
             Fmi2Status::Ok
         );
         fmi2DoStep(c, 0.0, 0.25, 0);
-        assert!(logged(&log, "fmi2DoStep(t=0, h=0.25)"));
+        assert!(logged(&log, "fmi2DoStep(t=0.0, h=0.25)"));
         // Errors are reported with loggingOn = false ...
         assert_eq!(
             fmi2SetDebugLogging(c, FMI2_FALSE, 0, null()),

@@ -264,7 +264,7 @@ impl Fmi2Model for DeltaRobot {
         self.platform = None;
         self.plant
             .do_step(self.tau, h)
-            .map_err(|e| err(format!("step from t = {t} s failed: {e}")))?;
+            .map_err(|e| err(format!("step from t = {t:?} s failed: {e}")))?;
         self.reading = self.read_sensors();
         Ok(())
     }

@@ -92,7 +92,7 @@ pub fn reference(params: &RobotParams, t: f64) -> Result<Sample, String> {
         .map_err(|e| {
             format!(
                 "no joint reference at t = {t} s: the path point X = ({:?}, {:?}, {:?}) m cannot \
-                 be reached with R_base = {}, r_platform = {}, l_arm = {}, l_rod = {} m ({e})",
+                 be reached with R_base = {:?}, r_platform = {:?}, l_arm = {:?}, l_rod = {:?} m ({e})",
                 x.x, x.y, x.z, params.r_base, params.r_platform, params.l_arm, params.l_rod
             )
         })?;
@@ -215,7 +215,7 @@ impl Fmi2Model for DeltaTrajectory {
         let s = self
             .memo
             .reference(&self.params, next)
-            .map_err(|e| err(format!("step from t = {t} s: {e}")))?;
+            .map_err(|e| err(format!("step from t = {t:?} s: {e}")))?;
         self.time = next;
         self.sample = Some(s);
         Ok(())
@@ -230,7 +230,7 @@ impl Fmi2Model for DeltaTrajectory {
             let want = reference(&self.params, self.time).map_err(err)?;
             if s.map(f64::to_bits) != want.map(f64::to_bits) {
                 return Err(err(format!(
-                    "the saved outputs are not the reference at t = {} s",
+                    "the saved outputs are not the reference at t = {:?} s",
                     self.time
                 )));
             }

@@ -129,7 +129,7 @@ impl core::fmt::Display for ParamError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         write!(
             f,
-            "invalid parameter {} = {}: {}",
+            "invalid parameter {} = {:?}: {}",
             self.name, self.value, self.reason
         )
     }
@@ -311,13 +311,13 @@ impl core::fmt::Display for ControllerError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             Self::NonFiniteInput { name, value } => {
-                write!(f, "input {name} = {value} is not finite")
+                write!(f, "input {name} = {value:?} is not finite")
             }
             Self::Overflow { name } => write!(f, "{name} overflows (is not finite)"),
             Self::InvalidStepSize { h } => {
                 write!(
                     f,
-                    "communication step size h = {h} must be finite and positive"
+                    "communication step size h = {h:?} must be finite and positive"
                 )
             }
         }

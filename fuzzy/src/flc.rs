@@ -90,9 +90,9 @@ pub enum FlcError {
 impl core::fmt::Display for FlcError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
-            Self::Alpha(a) => write!(f, "blurring degree alpha = {a} is outside [0, 1]"),
+            Self::Alpha(a) => write!(f, "blurring degree alpha = {a:?} is outside [0, 1]"),
             Self::Centre { index, value } => {
-                write!(f, "centre c_{} = {value} is not finite", index + 1)
+                write!(f, "centre c_{} = {value:?} is not finite", index + 1)
             }
             Self::Centroid { index, error } => {
                 write!(

@@ -99,9 +99,9 @@ impl core::fmt::Display for SetError {
             Self::Unordered => write!(f, "membership function break points are not ordered"),
             Self::Height => write!(f, "membership function height is outside [0, 1]"),
             Self::LowerAboveUpper(x) => {
-                write!(f, "lower membership exceeds upper membership at x = {x}")
+                write!(f, "lower membership exceeds upper membership at x = {x:?}")
             }
-            Self::BlurringDegree(a) => write!(f, "blurring degree {a} is outside [0, 1]"),
+            Self::BlurringDegree(a) => write!(f, "blurring degree {a:?} is outside [0, 1]"),
         }
     }
 }
