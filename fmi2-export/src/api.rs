@@ -773,6 +773,7 @@ fn restore<M: Fmi2Model>(inst: &mut Instance<M>, model: M, layer: &LayerSnapshot
         )));
     }
     inst.model = model;
+    inst.model.set_interface(inst.interface);
     inst.state = layer.state;
     inst.time = layer.time;
     inst.start_time = layer.start_time;

@@ -106,10 +106,12 @@ pub struct Instance<M: Fmi2Model> {
 impl<M: Fmi2Model> Instance<M> {
     /// A new instance in state `instantiated`.
     pub fn new(interface: Interface, logger: Logger, guid: String) -> Self {
+        let mut model = M::instantiate();
+        model.set_interface(interface);
         Instance {
             tag: instance_tag(M::INFO.model_identifier),
             live_states: Vec::new(),
-            model: M::instantiate(),
+            model,
             interface,
             state: State::Instantiated,
             poisoned: false,
@@ -125,6 +127,7 @@ impl<M: Fmi2Model> Instance<M> {
     /// Back to the state after `fmi2Instantiate` (`fmi2Reset`); the logger settings stay.
     pub fn reset(&mut self) {
         self.model.reset();
+        self.model.set_interface(self.interface);
         self.state = State::Instantiated;
         self.poisoned = false;
         self.time = 0.0;

@@ -83,6 +83,10 @@ pub trait Fmi2Model: Sized + Clone + Send + Serialize + DeserializeOwned + 'stat
     /// A model with every variable at its start value.
     fn instantiate() -> Self;
 
+    /// Tells the model the interface of its instance, right after `instantiate`, `reset` and an
+    /// FMU state restore (a model whose outputs differ between the interfaces keeps it).
+    fn set_interface(&mut self, _interface: crate::instance::Interface) {}
+
     /// Back to the start values (`fmi2Reset`). The default makes a new model; a model may keep
     /// what does not change its behaviour, such as a cache of a pure function.
     fn reset(&mut self) {

@@ -23,9 +23,8 @@
 //!   the generator seeded from `seed` at each communication point (`fmi2ExitInitializationMode`
 //!   and each successful `fmi2DoStep`), held until the next one. The generator and the reading
 //!   are part of the model, so FMU states restore them; `fmi2Reset` starts from the start values
-//!   and `fmi2ExitInitializationMode` re-seeds. Model Exchange outputs are the state: the first
-//!   Model Exchange call (`fmi2SetTime`, `fmi2Get/SetContinuousStates`, `fmi2GetDerivatives`)
-//!   drops the reading, and none is drawn after it.
+//!   and `fmi2ExitInitializationMode` re-seeds. Model Exchange outputs are always the state: the
+//!   layer tells the model its interface, and a Model Exchange instance draws no reading.
 
 use delta::sensor::{SensorNoise, StandardNormal};
 use delta::{EndStops, Plant, PlantState, RobotParams};
@@ -51,6 +50,10 @@ pub struct DeltaRobot {
     /// The noisy outputs `[q_1..3, qd_1..3]` of the current communication point; `None`: the
     /// outputs are the state (no noise, before initialization ends, or Model Exchange).
     reading: Option<[f64; 6]>,
+    /// The instance serves Model Exchange: its outputs are the state, never a noisy reading
+    /// (set by the layer through [`Fmi2Model::set_interface`]).
+    #[serde(skip)]
+    model_exchange: bool,
     /// Forward kinematics of the current state, computed once per state (x, y, z are read
     /// together after every step).
     #[serde(skip)]
@@ -79,14 +82,11 @@ impl DeltaRobot {
         Ok(x[axis])
     }
 
-    /// A new reading of the state at a communication point, `None` without noise.
+    /// A new reading of the state at a communication point, `None` without noise or in Model
+    /// Exchange (the importer integrates the true state).
     fn read_sensors(&mut self) -> Option<[f64; 6]> {
-        (!self.noise.is_off()).then(|| self.noise.measure(&self.plant.state, &mut self.normal))
-    }
-
-    /// Model Exchange: the outputs are the state (the importer integrates the true state).
-    fn drop_reading(&mut self) {
-        self.reading = None;
+        (!self.noise.is_off() && !self.model_exchange)
+            .then(|| self.noise.measure(&self.plant.state, &mut self.normal))
     }
 
     fn noise_param_name(v: Vr) -> &'static str {
@@ -130,7 +130,15 @@ impl Fmi2Model for DeltaRobot {
             seed: 0,
             normal: StandardNormal::new(0),
             reading: None,
+            model_exchange: false,
             platform: None,
+        }
+    }
+
+    fn set_interface(&mut self, interface: fmi2_export::instance::Interface) {
+        self.model_exchange = interface == fmi2_export::instance::Interface::ModelExchange;
+        if self.model_exchange {
+            self.reading = None;
         }
     }
 
@@ -269,12 +277,7 @@ impl Fmi2Model for DeltaRobot {
         Ok(())
     }
 
-    fn set_time(&mut self, _t: f64) {
-        self.drop_reading();
-    }
-
     fn continuous_states(&mut self, x: &mut [f64]) -> ModelResult {
-        self.drop_reading();
         x.copy_from_slice(&self.plant.state.to_array());
         Ok(())
     }
@@ -283,7 +286,6 @@ impl Fmi2Model for DeltaRobot {
         let mut a = [0.0; 6];
         a.copy_from_slice(x);
         let state = PlantState::from_array(a);
-        self.drop_reading();
         // A trial state of the importer's integrator outside the workspace: fmi2Discard, so
         // that the integrator can shorten its step (FMI 2.0 section 2.1.3).
         self.plant
@@ -295,7 +297,6 @@ impl Fmi2Model for DeltaRobot {
     }
 
     fn derivatives(&mut self, dx: &mut [f64]) -> ModelResult {
-        self.drop_reading();
         let d = self
             .plant
             .derivatives(&self.plant.state, self.tau)
