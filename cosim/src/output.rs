@@ -6,7 +6,40 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 
-/// Writes `bytes` to `path` through a temporary file in the same directory.
+/// Whether the process `pid` is alive on this machine (Linux: `/proc/<pid>` exists).
+fn process_alive(pid: u32) -> bool {
+    Path::new("/proc").join(pid.to_string()).exists()
+}
+
+/// Removes the temporaries `.<name>.<pid>.tmp` that a killed writer of `<name>` left in `dir`
+/// (their process is gone); those of live processes stay. Returns how many were removed.
+pub fn remove_stale_temporaries(dir: &Path, name: &str) -> usize {
+    let prefix = format!(".{name}.");
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    let mut removed = 0;
+    for entry in entries.flatten() {
+        let file = entry.file_name().to_string_lossy().into_owned();
+        let Some(pid) = file
+            .strip_prefix(&prefix)
+            .and_then(|rest| rest.strip_suffix(".tmp"))
+            .and_then(|pid| pid.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        if pid != std::process::id()
+            && !process_alive(pid)
+            && std::fs::remove_file(entry.path()).is_ok()
+        {
+            removed += 1;
+        }
+    }
+    removed
+}
+
+/// Writes `bytes` to `path` through a temporary file `.<name>.<pid>.tmp` in the same directory,
+/// removed on every error; stale temporaries of `path` left by killed writers go first.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path
         .parent()
@@ -17,6 +50,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
+    remove_stale_temporaries(dir, &name);
     let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
     let write = || -> std::io::Result<()> {
         let mut f = std::fs::File::create(&tmp)?;
@@ -58,4 +92,28 @@ pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<()> {
     let text = serde_json::to_string_pretty(value)
         .map_err(|e| Error::io(path, std::io::Error::other(e)))?;
     write_atomic(path, format!("{text}\n").as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_write_removes_the_stale_temporaries_of_dead_writers_only() {
+        let dir = std::env::temp_dir().join(format!("cosim-output-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // A pid that cannot be alive (above Linux's pid_max) and this process's own.
+        let dead = dir.join(".run.csv.4194999.tmp");
+        let other = dir.join(".other.csv.4194999.tmp");
+        let alive = dir.join(".run.csv.1.tmp");
+        for f in [&dead, &other, &alive] {
+            std::fs::write(f, b"half").unwrap();
+        }
+        write_atomic(&dir.join("run.csv"), b"whole\n").unwrap();
+        assert!(!dead.exists(), "the dead writer's temporary is gone");
+        assert!(other.exists(), "another file's temporary stays");
+        assert!(alive.exists(), "pid 1 is alive: its temporary stays");
+        assert_eq!(std::fs::read(dir.join("run.csv")).unwrap(), b"whole\n");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -28,23 +28,36 @@ pub fn save_json_atomic<T: Serialize>(path: &Path, value: &T) -> Result<()> {
         path: path.to_path_buf(),
         source,
     })?;
-    let mut tmp: PathBuf = path.to_path_buf();
+    let tmp = temporary_of(path);
+    let write = || -> std::io::Result<()> {
+        let mut file = fs::File::create(&tmp)?;
+        file.write_all(&bytes)?;
+        file.sync_all()?;
+        fs::rename(&tmp, path)
+    };
+    write().map_err(|source| {
+        let _ = fs::remove_file(&tmp);
+        OptimError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    })
+}
+
+/// The temporary of `path` (`<file>.tmp`).
+fn temporary_of(path: &Path) -> PathBuf {
     let mut name = path
         .file_name()
         .map(|n| n.to_os_string())
         .unwrap_or_else(|| "checkpoint".into());
     name.push(".tmp");
-    tmp.set_file_name(name);
-    {
-        let mut file = fs::File::create(&tmp).map_err(io_err(&tmp))?;
-        file.write_all(&bytes).map_err(io_err(&tmp))?;
-        file.sync_all().map_err(io_err(&tmp))?;
-    }
-    fs::rename(&tmp, path).map_err(io_err(path))
+    path.with_file_name(name)
 }
 
-/// Reads a JSON value from `path`.
+/// Reads a JSON value from `path`. A temporary `<file>.tmp` that a killed writer left beside it
+/// is removed: the checkpoint itself is whole (the rename is atomic), the temporary never is.
 pub fn load_json<T: DeserializeOwned>(path: &Path) -> Result<T> {
+    let _ = fs::remove_file(temporary_of(path));
     let bytes = fs::read(path).map_err(io_err(path))?;
     serde_json::from_slice(&bytes).map_err(|source| OptimError::Json {
         path: path.to_path_buf(),
@@ -130,6 +143,11 @@ mod tests {
         for (x, y) in v.b.iter().zip(&w.b) {
             assert_eq!(x.to_bits(), y.to_bits());
         }
+        assert!(!dir.join("t.json.tmp").exists());
+        // A half-written temporary left by a killed writer goes when the checkpoint is read.
+        fs::write(dir.join("t.json.tmp"), b"{\"a\": 1, \"b\": [0.").unwrap();
+        let again: T = load_json(&p).unwrap();
+        assert_eq!(again, w);
         assert!(!dir.join("t.json.tmp").exists());
         fs::remove_dir_all(&dir).unwrap();
     }
