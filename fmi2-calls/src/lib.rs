@@ -1,0 +1,38 @@
+//! # fmi2-calls: random FMI 2.0 call sequences against the project's FMUs
+//!
+//! One call generator ([`CallRunner`]) for three uses:
+//! - the cargo-fuzz targets in `fuzz/`, which feed it the fuzzer's bytes ([`FuzzBytes`]) and
+//!   drive a model through the layer's in-process functions ([`Fmi2Functions::in_process`]);
+//! - the replay tests in `tests/`, which feed it a seeded PRNG ([`SeededBytes`]) for about
+//!   100,000 calls per FMU;
+//! - the leak check `scripts/leaks.sh`, whose driver (`src/bin/fmi2-leak-check.rs`) loads an
+//!   FMU's shared library like an importer ([`LoadedFmu`]) and runs [`lifecycle`] cycles (and
+//!   optionally random calls) under valgrind.
+//!
+//! The generator sees an FMU only through a table of C function pointers ([`Fmi2Functions`])
+//! and what its modelDescription.xml says ([`ModelFacts`]), so the same code runs in-process
+//! and against a `dlopen`ed library.
+
+pub mod calls;
+pub mod cycle;
+pub mod facts;
+pub mod functions;
+pub mod loaded;
+pub mod source;
+
+pub use calls::{CallRunner, CallStats, Violation};
+pub use cycle::lifecycle;
+pub use facts::ModelFacts;
+pub use functions::Fmi2Functions;
+pub use loaded::LoadedFmu;
+pub use source::{ByteSource, FuzzBytes, SeededBytes};
+
+/// Runs `max_calls` FMI calls of model `M`, in-process, decided by `source`.
+pub fn run_in_process<M: fmi2_export::Fmi2Model>(
+    source: impl ByteSource,
+    max_calls: u64,
+) -> Result<CallStats, Violation> {
+    let functions = Fmi2Functions::in_process::<M>();
+    let facts = ModelFacts::of::<M>();
+    CallRunner::new(&functions, &facts, source).run(max_calls)
+}

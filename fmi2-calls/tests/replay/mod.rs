@@ -1,0 +1,39 @@
+//! The replay shared by the per-FMU test files.
+
+use fmi2_calls::{SeededBytes, run_in_process};
+use fmi2_export::Fmi2Model;
+
+/// FMI calls per FMU and seed.
+pub const CALLS: u64 = 100_000;
+/// The fixed seeds: several shorter sequences reach more states than one long one.
+pub const SEEDS: [u64; 4] = [1, 2, 3, 4];
+
+/// Runs `CALLS / SEEDS.len()` calls per seed against `M` and panics on the first property that
+/// does not hold, naming the seed and call so that it can be replayed.
+pub fn replay<M: Fmi2Model>(name: &str) {
+    let mut total = 0;
+    for seed in SEEDS {
+        let calls = CALLS / SEEDS.len() as u64;
+        match run_in_process::<M>(SeededBytes::new(seed), calls) {
+            Ok(stats) => {
+                eprintln!("{name} seed {seed}: {stats:?}");
+                assert!(
+                    stats.calls >= calls,
+                    "{name} seed {seed}: only {} calls",
+                    stats.calls
+                );
+                assert!(
+                    stats.initialized > 0,
+                    "{name} seed {seed}: never initialized"
+                );
+                assert!(
+                    stats.by_status[0] > calls / 20,
+                    "{name} seed {seed}: few fmi2OK"
+                );
+                total += stats.calls;
+            }
+            Err(violation) => panic!("{name} seed {seed}: {violation}"),
+        }
+    }
+    assert!(total >= CALLS);
+}
