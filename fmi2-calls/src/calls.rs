@@ -773,15 +773,20 @@ impl<'a, S: ByteSource> CallRunner<'a, S> {
             _ => (c"fuzzed instance".as_ptr(), true),
         };
         let cs_only = !self.facts.model_exchange;
-        let (fmu_type, type_ok) = match self.source.below(16) {
-            0..=6 => (FMI2_CO_SIMULATION, self.facts.co_simulation),
-            _ if self.tidy && cs_only => (FMI2_CO_SIMULATION, self.facts.co_simulation),
-            _ if self.tidy => (FMI2_MODEL_EXCHANGE, self.facts.model_exchange),
-            7..=13 => (FMI2_MODEL_EXCHANGE, self.facts.model_exchange),
-            14 => (2, false),
-            _ => (self.source.u32() as c_int, false),
+        let fmu_type = match self.source.below(16) {
+            0..=6 => FMI2_CO_SIMULATION,
+            _ if self.tidy && cs_only => FMI2_CO_SIMULATION,
+            _ if self.tidy => FMI2_MODEL_EXCHANGE,
+            7..=13 => FMI2_MODEL_EXCHANGE,
+            14 => 2,
+            _ => self.source.u32() as c_int,
         };
-        let type_ok = type_ok && matches!(fmu_type, FMI2_CO_SIMULATION | FMI2_MODEL_EXCHANGE);
+        // Judged by the value passed: an arbitrary number may well be 0 or 1.
+        let type_ok = match fmu_type {
+            FMI2_CO_SIMULATION => self.facts.co_simulation,
+            FMI2_MODEL_EXCHANGE => self.facts.model_exchange,
+            _ => false,
+        };
         let suffixed = CString::new(format!("{}x", self.facts.guid)).unwrap_or_default();
         let (guid, guid_ok, guid_wrong): (Fmi2String, bool, bool) =
             match self.source.below(16).max(tidy) {

@@ -9,3 +9,8 @@ mod replay;
 fn random_calls_hold_the_fmi_properties_controller() {
     replay::replay::<Controller>("it2flc_controller");
 }
+
+#[test]
+fn fuzz_corpus_inputs_hold_the_fmi_properties_controller() {
+    replay::corpus::<Controller>("controller_api");
+}

@@ -9,3 +9,8 @@ mod replay;
 fn random_calls_hold_the_fmi_properties_plant() {
     replay::replay::<DeltaRobot>("delta_robot");
 }
+
+#[test]
+fn fuzz_corpus_inputs_hold_the_fmi_properties_plant() {
+    replay::corpus::<DeltaRobot>("plant_api");
+}

@@ -9,3 +9,8 @@ mod replay;
 fn random_calls_hold_the_fmi_properties_trajectory() {
     replay::replay::<DeltaTrajectory>("delta_trajectory");
 }
+
+#[test]
+fn fuzz_corpus_inputs_hold_the_fmi_properties_trajectory() {
+    replay::corpus::<DeltaTrajectory>("trajectory_api");
+}

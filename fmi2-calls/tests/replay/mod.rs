@@ -37,3 +37,22 @@ pub fn replay<M: Fmi2Model>(name: &str) {
     }
     assert!(total >= CALLS);
 }
+
+/// Runs every input of the checked-in fuzz corpus `fuzz/corpus/<target>/` (regression inputs
+/// included) against `M`, on stable Rust, without sanitizers.
+pub fn corpus<M: Fmi2Model>(target: &str) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../fuzz/corpus")
+        .join(target);
+    let entries = std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    let mut inputs = 0;
+    for entry in entries {
+        let path = entry.expect("corpus entry").path();
+        let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        if let Err(violation) = run_in_process::<M>(fmi2_calls::FuzzBytes::new(&data), 10_000) {
+            panic!("{}: {violation}", path.display());
+        }
+        inputs += 1;
+    }
+    assert!(inputs > 0, "{} is empty", dir.display());
+}
