@@ -309,8 +309,8 @@ pub struct RobustnessResult {
     pub degradation: Vec<Degradation>,
     /// The verdict on the paper's claim, in words, from `degradation`.
     pub verdict: String,
-    /// Whether the claim holds (IT2 min f1 has a lower median ratio than type-1 min f1 and the
-    /// PID); `None` if a controller needed for the comparison is missing.
+    /// Whether the claim holds (IT2 min f1 has a median ratio lower than type-1 min f1's and the
+    /// PID's, by more than 1 %); `None` if a controller needed for the comparison is missing.
     pub claim_holds: Option<bool>,
 }
 
@@ -483,11 +483,26 @@ pub fn run(
 }
 
 fn show_ratio(v: Option<f64>) -> String {
-    v.map_or("unbounded (a run failed)".into(), |v| format!("{v:.3}"))
+    v.map_or("unbounded (a run failed)".into(), |v| format!("{v:.4}"))
+}
+
+/// Medians closer than this (relative) count as equal in the verdict.
+pub const VERDICT_TIE: f64 = 0.01;
+
+/// -1, 0 or 1 as `a` is below, within [`VERDICT_TIE`] of, or above `b` (infinite: unbounded).
+fn compare(a: f64, b: f64) -> i8 {
+    if (a.is_infinite() && b.is_infinite()) || (a - b).abs() <= VERDICT_TIE * a.min(b) {
+        0
+    } else if a < b {
+        -1
+    } else {
+        1
+    }
 }
 
 /// The verdict on the paper's claim (the IT2 FLC degrades less than the type-1 FLC and the
-/// PID), from the median f1 ratios over the perturbed scenarios (the worst ratio beside).
+/// PID), from the median f1 ratios over the perturbed scenarios (the worst ratio beside): it
+/// holds when IT2 min f1's median is lower than both others' by more than [`VERDICT_TIE`].
 fn verdict(d: &[Degradation]) -> (String, Option<bool>) {
     let get = |name: &str| d.iter().find(|x| x.controller == name);
     let key = |x: &Degradation| x.median_ratio.unwrap_or(f64::INFINITY);
@@ -501,7 +516,7 @@ fn verdict(d: &[Degradation]) -> (String, Option<bool>) {
     if it2.scenarios == 0 {
         return ("Not judged: no perturbed scenario was run.".into(), None);
     }
-    let holds = key(it2) < key(t1) && key(it2) < key(pid);
+    let holds = compare(key(it2), key(t1)) < 0 && compare(key(it2), key(pid)) < 0;
     let mut s = format!(
         "Measure: the median, over the {} perturbed scenarios, of f1 / nominal f1 (a failed run \
          counts as unbounded). IT2 min f1: median {}, worst {}; type-1 min f1: median {}, worst {}; \
@@ -514,14 +529,13 @@ fn verdict(d: &[Degradation]) -> (String, Option<bool>) {
         show_ratio(pid.median_ratio),
         show_ratio(pid.worst_ratio),
     );
-    let against = |other: &Degradation, name: &str| {
-        if key(it2) < key(other) {
-            format!("less than the {name}")
-        } else if key(it2) == key(other) {
-            format!("as much as the {name}")
-        } else {
-            format!("more than the {name}")
-        }
+    let against = |other: &Degradation, name: &str| match compare(key(it2), key(other)) {
+        -1 => format!("less than the {name}"),
+        0 => format!(
+            "about as much as the {name} (medians within {:.0} %)",
+            100.0 * VERDICT_TIE
+        ),
+        _ => format!("more than the {name}"),
     };
     let _ = write!(
         s,
@@ -671,9 +685,9 @@ pub fn report_section(r: &RobustnessResult, prefix: &str) -> String {
             "| {} | {} | {} | {} | {} |",
             d.controller,
             d.median_ratio
-                .map_or("unbounded".into(), |v| format!("{v:.3}")),
+                .map_or("unbounded".into(), |v| format!("{v:.4}")),
             d.worst_ratio
-                .map_or("unbounded".into(), |v| format!("{v:.3}")),
+                .map_or("unbounded".into(), |v| format!("{v:.4}")),
             d.scenarios,
             d.failed
         );
