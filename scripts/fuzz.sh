@@ -48,7 +48,9 @@ for target in "${TARGETS[@]}"; do
         echo "fuzz: $target FAILED (exit $rc); the crashing input is in fuzz/artifacts/$target/" >&2
         failed+=("$target")
     fi
-    summary+=("$target: ${executions:-?} executions in ${SECONDS_PER_TARGET} s$([ "$rc" -ne 0 ] && echo ', CRASH')")
+    outcome="ok"
+    if [ "$rc" -ne 0 ]; then outcome="CRASH"; fi
+    summary+=("$target: ${executions:-?} executions in ${SECONDS_PER_TARGET} s, $outcome")
     rm -rf "$scratch" "$log"
 done
 
