@@ -72,7 +72,7 @@ pub fn closed_loop(system: Arc<System>, repeats: usize) -> Result<LoopBench> {
     })
 }
 
-/// Tuning throughput: the same batch of random candidates (SPEC bounds, seeded) evaluated on
+/// Tuning throughput: the same batch of random candidates (the bounds of docs/model.md 3.4, seeded) evaluated on
 /// 1 and 2 threads, and with and without the f1 early stop.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct TuningBench {
@@ -107,7 +107,7 @@ pub fn tuning(system: Arc<System>, candidates: usize, alpha: f64, ku: f64) -> Re
     )?;
     let without = Evaluator::new(system, None)?;
     let h = ControllerHandles::new(&with)?;
-    // A seeded low-discrepancy-like spread over the SPEC box (no RNG dependency needed).
+    // A seeded low-discrepancy-like spread over the box of docs/model.md 3.4 (no RNG dependency needed).
     let (lo, hi) = crate::experiments::tune::BOUNDS;
     let xs: Vec<[f64; 4]> = (0..candidates)
         .map(|i| {

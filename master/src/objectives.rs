@@ -1,4 +1,4 @@
-//! The paper's objectives (SPEC 3, Eq. 19-20) from a recorded run:
+//! The paper's objectives (docs/model.md 3.2, Eq. 19-20) from a recorded run:
 //! - f1 = sum_i integral_0^tf t |e_i(t)| dt (ITAE, trapezoid rule on the samples k = 0..N);
 //! - f2 = sum_i mean_k |tau_i,k| (mean absolute torque of the N steps k = 0..N-1).
 //!

@@ -1,4 +1,4 @@
-//! The reference of SPEC 3 sampled at the communication points: q_ref by inverse kinematics,
+//! The reference of docs/model.md 3.1 sampled at the communication points: q_ref by inverse kinematics,
 //! qd_ref = J^-1 Xdot (analytic), from the `delta` crate's kinematics and trajectory (one
 //! implementation for the co-simulation, the direct loop and `master reference`).
 
