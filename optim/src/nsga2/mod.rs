@@ -30,7 +30,7 @@ use crate::dominance::TournamentMode;
 use crate::error::{OptimError, Result};
 use crate::hypervolume::hypervolume;
 use crate::operators::{PmConfig, SbxConfig, binary_tournament, polynomial_mutation, sbx};
-use crate::problem::{Individual, Problem, evaluate_batch, validate_bounds};
+use crate::problem::{Evaluation, Individual, Problem, evaluate_batch, sanitize, validate_bounds};
 use crate::rng::{OptimRng, seeded, uniform};
 
 /// NSGA-II parameters; the defaults are pymoo's `NSGA2()` (which follow the paper except
@@ -236,6 +236,11 @@ pub struct Checkpoint {
     pub problem: ProblemSignature,
     /// The state after the last completed generation.
     pub state: Nsga2State,
+    /// What the caller stores with the state, written in the same atomic rename (e.g. its own
+    /// counters, so that a resumed run adds up the statistics of all its parts); absent when
+    /// the caller gives none ([`Nsga2::with_checkpoint_extra`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extra: Option<serde_json::Value>,
 }
 
 impl Checkpoint {
@@ -252,6 +257,11 @@ impl Checkpoint {
         }
         Ok(c)
     }
+
+    /// Writes the checkpoint to `path` atomically (as a run does after every generation).
+    pub fn save(&self, path: &Path) -> Result<()> {
+        save_json_atomic(path, self)
+    }
 }
 
 /// The NSGA-II runner: a problem, a configuration and optional observers, checkpoint file and
@@ -263,8 +273,12 @@ pub struct Nsga2<'a, P: Problem + ?Sized> {
     xu: Vec<f64>,
     observers: Vec<Box<dyn Observer + Send + 'a>>,
     checkpoint: Option<PathBuf>,
+    extra: Option<ExtraFn<'a>>,
     cancel: Option<Arc<AtomicBool>>,
 }
+
+/// The caller's value stored with each checkpoint.
+type ExtraFn<'a> = Box<dyn Fn() -> serde_json::Value + Send + 'a>;
 
 impl<'a, P: Problem + ?Sized> Nsga2<'a, P> {
     /// Checks the problem's bounds and the configuration.
@@ -282,6 +296,7 @@ impl<'a, P: Problem + ?Sized> Nsga2<'a, P> {
             xu,
             observers: Vec::new(),
             checkpoint: None,
+            extra: None,
             cancel: None,
         })
     }
@@ -296,6 +311,16 @@ impl<'a, P: Problem + ?Sized> Nsga2<'a, P> {
     /// Writes a [`Checkpoint`] to `path` (atomically) after every generation.
     pub fn with_checkpoint(mut self, path: impl Into<PathBuf>) -> Self {
         self.checkpoint = Some(path.into());
+        self
+    }
+
+    /// Stores `extra()` in every checkpoint (field `extra`), taken after the generation's
+    /// evaluations, atomically with the state. Read it back with [`Checkpoint::load`].
+    pub fn with_checkpoint_extra(
+        mut self,
+        extra: impl Fn() -> serde_json::Value + Send + 'a,
+    ) -> Self {
+        self.extra = Some(Box::new(extra));
         self
     }
 
@@ -419,6 +444,66 @@ impl<'a, P: Problem + ?Sized> Nsga2<'a, P> {
         }
     }
 
+    /// Tell with raw evaluations of the points `xs` that [`Self::ask`] gave (in its order):
+    /// each is sanitised as a batch evaluation is ([`crate::problem::sanitize`]).
+    pub fn tell_evaluations(
+        &self,
+        state: &mut Nsga2State,
+        xs: Vec<Vec<f64>>,
+        evaluations: Vec<Evaluation>,
+    ) {
+        let (n_obj, n_constr) = (self.problem.n_obj(), self.problem.n_constr());
+        let evaluated = xs
+            .into_iter()
+            .zip(evaluations)
+            .map(|(x, e)| sanitize(x, e, n_obj, n_constr))
+            .collect();
+        self.tell(state, evaluated);
+    }
+
+    /// The checkpoint of `state` (with the caller's `extra`), as a run writes it.
+    pub fn checkpoint_of(
+        &self,
+        state: &Nsga2State,
+        extra: Option<serde_json::Value>,
+    ) -> Checkpoint {
+        Checkpoint {
+            format: CHECKPOINT_FORMAT.into(),
+            version: CHECKPOINT_VERSION,
+            config: self.config.clone(),
+            problem: self.signature(),
+            state: state.clone(),
+            extra,
+        }
+    }
+
+    /// Refuses a checkpoint (read from `path`) of another problem or configuration (only
+    /// `n_gen` and `parallel` may differ).
+    pub fn check_checkpoint(&self, c: &Checkpoint, path: &Path) -> Result<()> {
+        if c.problem != self.signature() {
+            return Err(OptimError::Checkpoint(format!(
+                "{}: written for problem {:?}, this one is {:?}",
+                path.display(),
+                c.problem,
+                self.signature()
+            )));
+        }
+        if c.config.resume_key() != self.config.resume_key() {
+            return Err(OptimError::Checkpoint(format!(
+                "{}: written with configuration {:?}, this run has {:?} (only n_gen and parallel may differ)",
+                path.display(),
+                c.config,
+                self.config
+            )));
+        }
+        Ok(())
+    }
+
+    /// The result of `state`: its feasible front (or least infeasible point).
+    pub fn result(&self, state: Nsga2State, termination: Termination) -> Nsga2Result {
+        result_of(state, termination)
+    }
+
     /// One generation: ask, evaluate (in parallel if configured), tell.
     pub fn step(&self, state: &mut Nsga2State) {
         let xs = self.ask(state);
@@ -437,22 +522,7 @@ impl<'a, P: Problem + ?Sized> Nsga2<'a, P> {
     /// uninterrupted run.
     pub fn resume(&mut self, path: &Path) -> Result<Nsga2Result> {
         let c = Checkpoint::load(path)?;
-        if c.problem != self.signature() {
-            return Err(OptimError::Checkpoint(format!(
-                "{}: written for problem {:?}, this one is {:?}",
-                path.display(),
-                c.problem,
-                self.signature()
-            )));
-        }
-        if c.config.resume_key() != self.config.resume_key() {
-            return Err(OptimError::Checkpoint(format!(
-                "{}: written with configuration {:?}, this run has {:?} (only n_gen and parallel may differ)",
-                path.display(),
-                c.config,
-                self.config
-            )));
-        }
+        self.check_checkpoint(&c, path)?;
         self.run_from(c.state)
     }
 
@@ -471,14 +541,8 @@ impl<'a, P: Problem + ?Sized> Nsga2<'a, P> {
             }
             self.step(&mut state);
             if let Some(path) = &self.checkpoint {
-                let c = Checkpoint {
-                    format: CHECKPOINT_FORMAT.into(),
-                    version: CHECKPOINT_VERSION,
-                    config: self.config.clone(),
-                    problem: self.signature(),
-                    state: state.clone(),
-                };
-                save_json_atomic(path, &c)?;
+                let extra = self.extra.as_ref().map(|f| f());
+                save_json_atomic(path, &self.checkpoint_of(&state, extra))?;
             }
             if !self.observers.is_empty() {
                 let report = GenerationReport {
