@@ -2,7 +2,9 @@
 //! the GUID from that text, and checks the table (collecting every problem, like fmpy's
 //! validator, instead of stopping at the first).
 
+use std::any::TypeId;
 use std::io::Cursor;
+use std::sync::{OnceLock, RwLock};
 
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
@@ -19,8 +21,29 @@ const GUID_NAMESPACE: uuid::Uuid = uuid::Uuid::from_u128(0x6c1f_3c2e_5a0d_4e8b_9
 pub const GENERATION_TOOL: &str = concat!("fmi2-export ", env!("CARGO_PKG_VERSION"));
 
 /// The GUID of model `M`: a UUID v5 of its modelDescription.xml rendered without GUID, so it
-/// changes exactly when the interface does.
-pub fn guid<M: Fmi2Model>() -> String {
+/// changes exactly when the interface does. Rendered once per model type and process (the
+/// interface is a constant of the type), then read from a table keyed by the type.
+pub fn guid<M: Fmi2Model>() -> &'static str {
+    type Table = RwLock<Vec<(TypeId, &'static str)>>;
+    static GUIDS: OnceLock<Table> = OnceLock::new();
+    let table = GUIDS.get_or_init(Table::default);
+    let key = TypeId::of::<M>();
+    let find = |rows: &[(TypeId, &'static str)]| rows.iter().find(|r| r.0 == key).map(|r| r.1);
+    // A poisoned lock only means a panic elsewhere while holding it: the rows stay valid.
+    if let Some(g) = find(&table.read().unwrap_or_else(|e| e.into_inner())) {
+        return g;
+    }
+    let mut rows = table.write().unwrap_or_else(|e| e.into_inner());
+    if let Some(g) = find(&rows) {
+        return g;
+    }
+    // One leaked string per model type of the process.
+    let g: &'static str = Box::leak(compute_guid::<M>().into_boxed_str());
+    rows.push((key, g));
+    g
+}
+
+fn compute_guid<M: Fmi2Model>() -> String {
     let text = render_with_guid::<M>("");
     format!(
         "{{{}}}",
@@ -30,7 +53,7 @@ pub fn guid<M: Fmi2Model>() -> String {
 
 /// The modelDescription.xml of model `M`.
 pub fn render<M: Fmi2Model>() -> String {
-    render_with_guid::<M>(&guid::<M>())
+    render_with_guid::<M>(guid::<M>())
 }
 
 fn fmt_real(x: f64) -> String {

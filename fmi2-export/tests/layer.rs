@@ -854,11 +854,11 @@ fn model_description_of_the_lag_is_sound() {
     );
     assert!(xml.contains("derivative=\"3\""));
     assert!(xml.contains(&fmi2_export::xml::guid::<Lag>()));
-    // The GUID follows the interface: the same text gives the same GUID.
-    assert_eq!(
+    // The GUID follows the interface: rendered once per process, the same string afterwards.
+    assert!(std::ptr::eq(
         fmi2_export::xml::guid::<Lag>(),
         fmi2_export::xml::guid::<Lag>()
-    );
+    ));
     fmi2_export::testing::check_start_values::<Lag>().unwrap();
 }
 

@@ -66,5 +66,34 @@ fn abi_step(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, abi_step);
+/// `fmi2Instantiate` + `fmi2FreeInstance` through the C ABI (the GUID check included).
+fn abi_instantiate(c: &mut Criterion) {
+    let log = fmi2_export::testing::LogRecorder::default();
+    let callbacks = log.callbacks();
+    let guid = std::ffi::CString::new(fmi2_export::xml::guid::<it2flc_controller::Controller>())
+        .expect("a GUID has no NUL");
+    c.bench_function(
+        "controller fmi2Instantiate + fmi2FreeInstance via C ABI",
+        |b| {
+            b.iter(|| {
+                // SAFETY: every pointer is valid for the call; the instance is freed right away.
+                unsafe {
+                    let inst = fmi2Instantiate(
+                        c"bench".as_ptr(),
+                        1,
+                        guid.as_ptr(),
+                        std::ptr::null(),
+                        &callbacks,
+                        0,
+                        0,
+                    );
+                    assert!(!inst.is_null());
+                    fmi2FreeInstance(black_box(inst));
+                }
+            })
+        },
+    );
+}
+
+criterion_group!(benches, abi_step, abi_instantiate);
 criterion_main!(benches);
