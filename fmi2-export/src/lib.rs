@@ -28,6 +28,7 @@ pub mod instance;
 pub mod logger;
 pub mod model;
 pub mod state;
+#[cfg(feature = "testing")]
 pub mod testing;
 pub mod types;
 pub mod units;
