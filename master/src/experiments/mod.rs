@@ -6,12 +6,17 @@
 //!   and the compromise among them (3.4, 3.5);
 //! - [`baseline`]: the PSO-tuned PID on f1, and the type-1 FLC (alpha = 0) tuned by NSGA-II;
 //! - [`robustness`]: the reported controllers in the scenarios of 3.7, without re-tuning;
-//! - [`report`]: the paper's tables and figures beside ours.
+//! - [`report`]: the paper's tables and figures beside ours;
+//! - [`batch`], [`asktell`], [`scenarios`]: step 2 beyond one machine and over scenarios
+//!   (`master evaluate`, `ask`, `tell`, `--scenarios`; docs/scale-out.md).
 
+pub mod asktell;
 pub mod baseline;
+pub mod batch;
 pub mod evaluator;
 pub mod report;
 pub mod robustness;
+pub mod scenarios;
 pub mod sweep;
 pub mod tune;
 

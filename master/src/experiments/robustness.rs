@@ -67,8 +67,10 @@ pub struct Scenario {
     /// What changes, in words.
     pub name: String,
     /// Overrides `fmu.var=value` (also `master.step`).
+    #[serde(default)]
     pub set: Vec<String>,
     /// The master algorithm, if not the system's.
+    #[serde(default)]
     pub algorithm: Option<Algorithm>,
 }
 

@@ -9,10 +9,12 @@
 //! infeasible with the violation of its partial f1.
 
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::scenarios::{Aggregate, ScenarioSet};
 use super::{Common, ControllerHandles, Evaluator, write_response};
 use crate::error::{Error, Result};
 use crate::output;
@@ -40,7 +42,9 @@ pub struct TuneConfig {
     pub generations: usize,
     /// Seed.
     pub seed: u64,
-    /// Resume from the checkpoint in the output folder.
+    /// Resume from the checkpoint in the output folder (not written to the summary, so that
+    /// resuming a finished run rewrites the same files).
+    #[serde(skip)]
     pub resume: bool,
 }
 
@@ -60,6 +64,9 @@ pub struct RunIdentity {
     pub early_stop_f1: Option<f64>,
     /// The system description (TOML, with every `--set` and `--algorithm` applied).
     pub system: String,
+    /// The scenarios of a robust tuning (`--scenarios`, `--aggregate`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scenarios: Option<ScenarioSet>,
 }
 
 fn identity_path(common: &Common, label: &str) -> PathBuf {
@@ -126,17 +133,21 @@ pub struct TuneResult {
     pub hypervolume: Vec<f64>,
     /// Closed loops simulated.
     pub evaluations: usize,
-    /// Runs stopped early by the f1 limit (in this invocation; a resumed run counts its part).
+    /// Runs stopped early by the f1 limit (all parts of a resumed run).
     pub early_stops: usize,
-    /// Runs that failed, left the workspace etc. (in this invocation).
+    /// Runs that failed, left the workspace etc. (all parts).
     pub failures: usize,
-    /// Communication steps simulated (in this invocation).
+    /// Communication points simulated by the tuning's runs (all parts; not the runs of the
+    /// front afterwards).
     pub steps: usize,
     /// Whether the run was cancelled (Ctrl-C) before the last generation.
     pub cancelled: bool,
     /// How the min-f1, min-f2 and compromise gains behave in a full run.
     #[serde(default)]
     pub responses: Vec<ResponseSummary>,
+    /// The scenarios of a robust tuning (f1, f2 aggregated over them); `None` for the nominal.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scenarios: Option<ScenarioSet>,
 }
 
 /// What a control engineer checks first in a response.
@@ -154,12 +165,239 @@ pub struct ResponseSummary {
     pub gains_on_bound: Vec<String>,
 }
 
-struct TuneProblem<'a> {
-    e: &'a Evaluator,
-    h: ControllerHandles,
+/// What happened in the closed loops of a tuning: stored with every checkpoint (and in the
+/// ask/tell state), so that a resumed run adds up the statistics of all its parts.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Statistics {
+    /// Runs stopped early by the f1 limit.
+    pub early_stops: usize,
+    /// Runs that failed.
+    pub failures: usize,
+    /// Communication points simulated.
+    pub steps: usize,
+}
+
+impl Statistics {
+    /// The sum of two counts.
+    pub fn plus(self, o: Statistics) -> Statistics {
+        Statistics {
+            early_stops: self.early_stops + o.early_stops,
+            failures: self.failures + o.failures,
+            steps: self.steps + o.steps,
+        }
+    }
+}
+
+/// How a candidate's evaluation ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Every run reached the stop time.
+    Ok,
+    /// A run was stopped by the f1 limit (infeasible, partial f1).
+    StoppedEarly,
+    /// A run failed (FMU error, non-finite objectives).
+    Failed,
+}
+
+impl Status {
+    /// The name in result files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::StoppedEarly => "stopped_early",
+            Status::Failed => "failed",
+        }
+    }
+
+    /// Parses [`Self::as_str`].
+    pub fn parse(s: &str) -> Option<Status> {
+        [Status::Ok, Status::StoppedEarly, Status::Failed]
+            .into_iter()
+            .find(|v| v.as_str() == s)
+    }
+}
+
+/// A candidate's score: NSGA-II's objectives and constraints, how it ended, and its runs'
+/// statistics.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scored {
+    /// f = [f1, f2] and g = [f1 - 10 (+ the unsimulated share), f2 - 20] (docs/model.md 3.4).
+    pub evaluation: optim::problem::Evaluation,
+    /// How it ended.
+    pub status: Status,
+    /// The FMU's message of the first failed run (prefixed by its scenario).
+    pub message: Option<String>,
+    /// Its runs' early stops, failures and steps.
+    pub statistics: Statistics,
+}
+
+/// The tuning's fitness of x = [Kp, Kd, Ki, Ka] at a fixed alpha and Ku: one closed loop on the
+/// nominal system, or one per scenario with f1, f2 aggregated. `master tune`, `master evaluate`
+/// and ask/tell all score candidates with [`Fitness::score`].
+pub struct Fitness<'a> {
+    cases: Vec<(&'a Evaluator, ControllerHandles, Option<String>)>,
     alpha: f64,
     ku: f64,
+    aggregate: Aggregate,
+}
+
+impl<'a> Fitness<'a> {
+    /// The nominal fitness on `e` (which carries the early-stop setting).
+    pub fn nominal(e: &'a Evaluator, alpha: f64, ku: f64) -> Result<Self> {
+        Ok(Fitness {
+            cases: vec![(e, ControllerHandles::new(e)?, None)],
+            alpha,
+            ku,
+            aggregate: Aggregate::Mean,
+        })
+    }
+
+    /// The robust fitness over `set`, with one evaluator per scenario
+    /// ([`super::scenarios::evaluators`]).
+    pub fn robust(
+        evaluators: &'a [Evaluator],
+        set: &ScenarioSet,
+        alpha: f64,
+        ku: f64,
+    ) -> Result<Self> {
+        let cases = evaluators
+            .iter()
+            .zip(&set.scenarios)
+            .map(|(e, s)| Ok((e, ControllerHandles::new(e)?, Some(s.id.clone()))))
+            .collect::<Result<Vec<_>>>()?;
+        if cases.is_empty() {
+            return Err(Error::config("--scenarios", "no scenarios"));
+        }
+        Ok(Fitness {
+            cases,
+            alpha,
+            ku,
+            aggregate: set.aggregate,
+        })
+    }
+
+    /// Closed loops per candidate (1, or the number of scenarios).
+    pub fn runs(&self) -> usize {
+        self.cases.len()
+    }
+
+    /// Scores `x`. A failed run makes the candidate infeasible with violation `1000 (2 - share
+    /// simulated)`; a run stopped early adds the share it did not simulate times the limit.
+    pub fn score(&self, x: [f64; 4]) -> Scored {
+        let mut statistics = Statistics::default();
+        let mut outcomes = Vec::with_capacity(self.cases.len());
+        let mut message = None;
+        for (e, h, id) in &self.cases {
+            let o = e.evaluate(&h.fuzzy(self.alpha, self.ku, x));
+            statistics.steps += o.objectives.rows;
+            statistics.early_stops += usize::from(o.stopped_early);
+            if let Some(why) = &o.failure {
+                statistics.failures += 1;
+                if message.is_none() {
+                    message = Some(match id {
+                        Some(id) => format!("scenario {id}: {why}"),
+                        None => why.clone(),
+                    });
+                }
+            }
+            outcomes.push(o);
+        }
+        let agg = |f: &dyn Fn(&super::Outcome) -> f64| self.aggregate.of(outcomes.iter().map(f));
+        let f1 = agg(&|o| o.objectives.f1);
+        let f2 = agg(&|o| o.objectives.f2);
+        let fraction = Aggregate::Mean.of(outcomes.iter().map(|o| o.fraction));
+        let failed = outcomes.iter().any(|o| o.failure.is_some());
+        let stopped_early = outcomes.iter().any(|o| o.stopped_early);
+        if failed || !f1.is_finite() || !f2.is_finite() {
+            let v = 1000.0 * (2.0 - fraction);
+            return Scored {
+                evaluation: optim::problem::Evaluation::constrained(
+                    vec![1e6 * (2.0 - fraction), 1e6],
+                    vec![v, 0.0],
+                ),
+                status: Status::Failed,
+                message: message.or_else(|| Some("non-finite objectives".into())),
+                statistics,
+            };
+        }
+        // A run stopped early has passed f1 = 10 only just; add the share it did not simulate
+        // (times the limit) so that a run that fails the constraint sooner ranks worse.
+        let unsimulated = if stopped_early {
+            LIMITS[0] * (1.0 - fraction)
+        } else {
+            0.0
+        };
+        Scored {
+            evaluation: optim::problem::Evaluation::constrained(
+                vec![f1, f2],
+                vec![f1 - LIMITS[0] + unsimulated, f2 - LIMITS[1]],
+            ),
+            status: if stopped_early {
+                Status::StoppedEarly
+            } else {
+                Status::Ok
+            },
+            message: None,
+            statistics,
+        }
+    }
+}
+
+/// The search space of step 2 (bounds, two objectives, two constraints), for NSGA-II's
+/// ask/tell where the evaluations happen elsewhere; it never evaluates.
+pub struct Shape;
+
+impl optim::problem::Problem for Shape {
+    fn n_var(&self) -> usize {
+        4
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (BOUNDS.0.to_vec(), BOUNDS.1.to_vec())
+    }
+    fn n_obj(&self) -> usize {
+        2
+    }
+    fn n_constr(&self) -> usize {
+        2
+    }
+    fn evaluate(&self, _x: &[f64]) -> optim::problem::Evaluation {
+        optim::problem::Evaluation::failed(2, 2)
+    }
+}
+
+/// The NSGA-II configuration of a tuning (docs/model.md 3.4).
+pub fn nsga_config(pop: usize, generations: usize, seed: u64) -> optim::nsga2::Nsga2Config {
+    optim::nsga2::Nsga2Config {
+        pop_size: pop,
+        n_gen: generations,
+        seed,
+        hv_reference: Some(LIMITS.to_vec()),
+        ..Default::default()
+    }
+}
+
+/// x as the fixed-size gain vector (a candidate has 4 values).
+pub fn gains(x: &[f64]) -> [f64; 4] {
+    std::array::from_fn(|i| x.get(i).copied().unwrap_or(f64::NAN))
+}
+
+struct TuneProblem<'a> {
+    fitness: &'a Fitness<'a>,
     bar: &'a indicatif::ProgressBar,
+    early_stops: AtomicUsize,
+    failures: AtomicUsize,
+    steps: AtomicUsize,
+}
+
+impl TuneProblem<'_> {
+    fn statistics(&self) -> Statistics {
+        Statistics {
+            early_stops: self.early_stops.load(Ordering::Relaxed),
+            failures: self.failures.load(Ordering::Relaxed),
+            steps: self.steps.load(Ordering::Relaxed),
+        }
+    }
 }
 
 impl optim::problem::Problem for TuneProblem<'_> {
@@ -176,29 +414,14 @@ impl optim::problem::Problem for TuneProblem<'_> {
         2
     }
     fn evaluate(&self, x: &[f64]) -> optim::problem::Evaluation {
-        let o = self
-            .e
-            .evaluate(&self.h.fuzzy(self.alpha, self.ku, [x[0], x[1], x[2], x[3]]));
+        let s = self.fitness.score(gains(x));
         self.bar.inc(1);
-        let (f1, f2) = (o.objectives.f1, o.objectives.f2);
-        if o.failure.is_some() || !f1.is_finite() || !f2.is_finite() {
-            let v = 1000.0 * (2.0 - o.fraction);
-            return optim::problem::Evaluation::constrained(
-                vec![1e6 * (2.0 - o.fraction), 1e6],
-                vec![v, 0.0],
-            );
-        }
-        // A run stopped early has passed f1 = 10 only just; add the share it did not simulate
-        // (times the limit) so that a run that fails the constraint sooner ranks worse.
-        let unsimulated = if o.stopped_early {
-            LIMITS[0] * (1.0 - o.fraction)
-        } else {
-            0.0
-        };
-        optim::problem::Evaluation::constrained(
-            vec![f1, f2],
-            vec![f1 - LIMITS[0] + unsimulated, f2 - LIMITS[1]],
-        )
+        self.early_stops
+            .fetch_add(s.statistics.early_stops, Ordering::Relaxed);
+        self.failures
+            .fetch_add(s.statistics.failures, Ordering::Relaxed);
+        self.steps.fetch_add(s.statistics.steps, Ordering::Relaxed);
+        s.evaluation
     }
 }
 
@@ -206,41 +429,70 @@ fn checkpoint_path(common: &Common, label: &str) -> PathBuf {
     common.path(&format!("{label}_checkpoint.json"))
 }
 
+/// The identity of a tuning on `e`'s system (the nominal one for a robust tuning).
+pub fn identity(
+    e: &Evaluator,
+    cfg: &TuneConfig,
+    early_stop_f1: Option<f64>,
+    scenarios: Option<&ScenarioSet>,
+) -> RunIdentity {
+    RunIdentity {
+        alpha: cfg.alpha,
+        ku: cfg.ku,
+        pop: cfg.pop,
+        seed: cfg.seed,
+        early_stop_f1,
+        system: toml::to_string(e.system().config()).unwrap_or_default(),
+        scenarios: scenarios.cloned(),
+    }
+}
+
 /// Runs NSGA-II and writes the Pareto set, the summary, the responses of min f1, min f2 and the
 /// compromise, and their figures.
 pub fn run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResult> {
-    let h = ControllerHandles::new(e)?;
-    let load = |a: &std::sync::atomic::AtomicUsize| a.load(std::sync::atomic::Ordering::Relaxed);
-    let c = &e.counters;
-    let before = (load(&c.early_stops), load(&c.failures), load(&c.steps));
+    let fitness = Fitness::nominal(e, cfg.alpha, cfg.ku)?;
+    run_with(&fitness, e, e.early_stop_f1, None, cfg, common)
+}
+
+/// A robust tuning over `set` (docs/scale-out.md): `post` (the nominal system, no early stop)
+/// runs the front's full responses afterwards.
+pub fn run_robust(
+    post: &Evaluator,
+    set: &ScenarioSet,
+    early_stop_f1: Option<f64>,
+    cfg: &TuneConfig,
+    common: &Common,
+) -> Result<TuneResult> {
+    let evaluators = super::scenarios::evaluators(post.system().config(), set, early_stop_f1)?;
+    let fitness = Fitness::robust(&evaluators, set, cfg.alpha, cfg.ku)?;
+    run_with(&fitness, post, early_stop_f1, Some(set), cfg, common)
+}
+
+fn run_with(
+    fitness: &Fitness<'_>,
+    post: &Evaluator,
+    early_stop_f1: Option<f64>,
+    scenarios: Option<&ScenarioSet>,
+    cfg: &TuneConfig,
+    common: &Common,
+) -> Result<TuneResult> {
     let bar = common.bar(
         (cfg.pop * cfg.generations) as u64,
         &format!("step 2: NSGA-II ({})", cfg.label),
     );
     let problem = TuneProblem {
-        e,
-        h,
-        alpha: cfg.alpha,
-        ku: cfg.ku,
+        fitness,
         bar: &bar,
+        early_stops: AtomicUsize::new(0),
+        failures: AtomicUsize::new(0),
+        steps: AtomicUsize::new(0),
     };
-    let config = optim::nsga2::Nsga2Config {
-        pop_size: cfg.pop,
-        n_gen: cfg.generations,
-        seed: cfg.seed,
-        hv_reference: Some(LIMITS.to_vec()),
-        ..Default::default()
-    };
+    let config = nsga_config(cfg.pop, cfg.generations, cfg.seed);
     let checkpoint = checkpoint_path(common, &cfg.label);
     std::fs::create_dir_all(&common.out_dir).map_err(|err| Error::io(&common.out_dir, err))?;
-    let identity = RunIdentity {
-        alpha: cfg.alpha,
-        ku: cfg.ku,
-        pop: cfg.pop,
-        seed: cfg.seed,
-        early_stop_f1: e.early_stop_f1,
-        system: toml::to_string(e.system().config()).unwrap_or_default(),
-    };
+    let identity = identity(post, cfg, early_stop_f1, scenarios);
+    // The statistics of the parts before this one (stored with the checkpoint).
+    let mut before = Statistics::default();
     if cfg.resume {
         let saved = saved_identity(common, &cfg.label).ok_or_else(|| {
             Error::config(
@@ -272,25 +524,42 @@ pub fn run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResul
         if saved.system != identity.system {
             return Err(differs("system (parameters, --set, --algorithm)"));
         }
-    } else {
-        output::write_json(&identity_path(common, &cfg.label), &identity)?;
-    }
-    let mut nsga = optim::nsga2::Nsga2::new(&problem, config)
-        .map_err(|err| Error::config("tune", err.to_string()))?
-        .with_checkpoint(&checkpoint)
-        .with_cancel_flag(common.cancel.clone());
-    let result = if cfg.resume {
+        if saved.scenarios != identity.scenarios {
+            return Err(differs("scenarios (--scenarios, --aggregate)"));
+        }
         if !checkpoint.is_file() {
             return Err(Error::config(
                 "tune --resume",
                 format!("no checkpoint at {}", checkpoint.display()),
             ));
         }
+        let c = optim::nsga2::Checkpoint::load(&checkpoint)
+            .map_err(|err| Error::config("tune --resume", err.to_string()))?;
+        if let Some(extra) = c.extra {
+            before = serde_json::from_value(extra).map_err(|err| {
+                Error::config(
+                    checkpoint.display().to_string(),
+                    format!("statistics: {err}"),
+                )
+            })?;
+        }
+    } else {
+        output::write_json(&identity_path(common, &cfg.label), &identity)?;
+    }
+    let mut nsga = optim::nsga2::Nsga2::new(&problem, config)
+        .map_err(|err| Error::config("tune", err.to_string()))?
+        .with_checkpoint(&checkpoint)
+        .with_checkpoint_extra(|| {
+            serde_json::to_value(before.plus(problem.statistics())).unwrap_or_default()
+        })
+        .with_cancel_flag(common.cancel.clone());
+    let result = if cfg.resume {
         nsga.resume(&checkpoint)
     } else {
         nsga.run()
     }
     .map_err(|err| Error::config("tune", err.to_string()))?;
+    drop(nsga);
     bar.finish_and_clear();
     let cancelled = result.termination == optim::nsga2::Termination::Cancelled;
     if cancelled && result.state.generation == 0 {
@@ -300,6 +569,43 @@ pub fn run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResul
             "cancelled (Ctrl-C) before the first generation",
         ));
     }
+    let statistics = before.plus(problem.statistics());
+    let out = finish(post, cfg, &result, statistics, cancelled, scenarios, common)?;
+    if cancelled {
+        let how = if cfg.label.starts_with("it2") && cfg.label != "it2_paper" {
+            format!(
+                "continue it with `master tune --resume{}` (checkpoint {})",
+                if scenarios.is_some() {
+                    " --scenarios FILE"
+                } else {
+                    ""
+                },
+                checkpoint.display()
+            )
+        } else {
+            "run the command again (it starts afresh)".to_string()
+        };
+        eprintln!(
+            "master: tuning ({}) interrupted after generation {}; {how}",
+            cfg.label, result.state.generation
+        );
+    }
+    Ok(out)
+}
+
+/// The files of a finished (or cancelled) tuning from NSGA-II's result: the Pareto set with
+/// each point's largest joint error from one full run on `post`, min f1, min f2, the usable
+/// compromise, their responses and figures, and `<label>_summary.json`.
+pub fn finish(
+    post: &Evaluator,
+    cfg: &TuneConfig,
+    result: &optim::nsga2::Nsga2Result,
+    statistics: Statistics,
+    cancelled: bool,
+    scenarios: Option<&ScenarioSet>,
+    common: &Common,
+) -> Result<TuneResult> {
+    let h = ControllerHandles::new(post)?;
     let mut pareto: Vec<ParetoPoint> = result
         .front
         .iter()
@@ -319,7 +625,10 @@ pub fn run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResul
     // front is small, and a resumed run has no record of the runs before the interruption).
     let errors: Vec<f64> = pareto
         .par_iter()
-        .map(|p| e.evaluate(&h.fuzzy(cfg.alpha, cfg.ku, p.x())).max_abs_error)
+        .map(|p| {
+            post.evaluate(&h.fuzzy(cfg.alpha, cfg.ku, p.x()))
+                .max_abs_error
+        })
         .collect();
     for (p, m) in pareto.iter_mut().zip(errors) {
         p.max_abs_error = Some(m);
@@ -328,7 +637,7 @@ pub fn run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResul
     let min_f2 = pareto.iter().copied().min_by(|a, b| a.f2.total_cmp(&b.f2));
     let usable: Vec<ParetoPoint> = pareto.iter().copied().filter(|p| p.usable()).collect();
     let compromise = compromise_of(&usable);
-    let out = TuneResult {
+    let mut out = TuneResult {
         config: cfg.clone(),
         min_f1,
         min_f2,
@@ -336,29 +645,15 @@ pub fn run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResul
         usable: usable.len(),
         hypervolume: result.state.hv_history.clone(),
         evaluations: result.state.evaluations,
-        early_stops: load(&c.early_stops) - before.0,
-        failures: load(&c.failures) - before.1,
-        steps: load(&c.steps) - before.2,
+        early_stops: statistics.early_stops,
+        failures: statistics.failures,
+        steps: statistics.steps,
         cancelled,
         pareto,
         responses: Vec::new(),
+        scenarios: scenarios.cloned(),
     };
-    let mut out = out;
-    write_files(e, &h, &mut out, common)?;
-    if cancelled {
-        let how = if cfg.label == "it2" {
-            format!(
-                "continue it with `master tune --resume` (checkpoint {})",
-                checkpoint.display()
-            )
-        } else {
-            "run the command again (it starts afresh)".to_string()
-        };
-        eprintln!(
-            "master: tuning ({}) interrupted after generation {}; {how}",
-            cfg.label, result.state.generation
-        );
-    }
+    write_files(post, &h, &mut out, common)?;
     Ok(out)
 }
 
