@@ -298,6 +298,162 @@ impl VarSpec {
     }
 }
 
+/// A scalar value of one of the FMI types the layer handles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Scalar {
+    /// Real
+    Real(f64),
+    /// Integer
+    Integer(i32),
+    /// Boolean
+    Boolean(bool),
+}
+
+/// A Rust type a variable can be bound to: `f64` (Real), `i32` (Integer), `bool` (Boolean).
+/// The binding code of [`variables!`](crate::variables) converts through it, so the type of the
+/// bound field (or hook) is the variable's type.
+pub trait Value: Copy {
+    /// As a scalar.
+    fn to_scalar(self) -> Scalar;
+    /// From a scalar of the same type, `None` for another type.
+    fn from_scalar(s: Scalar) -> Option<Self>;
+}
+
+impl Value for f64 {
+    fn to_scalar(self) -> Scalar {
+        Scalar::Real(self)
+    }
+    fn from_scalar(s: Scalar) -> Option<Self> {
+        match s {
+            Scalar::Real(x) => Some(x),
+            _ => None,
+        }
+    }
+}
+
+impl Value for i32 {
+    fn to_scalar(self) -> Scalar {
+        Scalar::Integer(self)
+    }
+    fn from_scalar(s: Scalar) -> Option<Self> {
+        match s {
+            Scalar::Integer(x) => Some(x),
+            _ => None,
+        }
+    }
+}
+
+impl Value for bool {
+    fn to_scalar(self) -> Scalar {
+        Scalar::Boolean(self)
+    }
+    fn from_scalar(s: Scalar) -> Option<Self> {
+        match s {
+            Scalar::Boolean(x) => Some(x),
+            _ => None,
+        }
+    }
+}
+
+/// The code behind the bindings of [`variables!`](crate::variables) (not called directly).
+#[doc(hidden)]
+pub mod bind {
+    use super::{Value, VarSpec};
+    use crate::model::{ModelError, ModelResult};
+
+    fn wrong_type(spec: &VarSpec) -> ModelError {
+        ModelError::error(format!(
+            "variable {} is of type {}",
+            spec.name,
+            spec.ty.name()
+        ))
+    }
+
+    /// `value` as the requested type `R`.
+    #[inline]
+    pub fn convert<T: Value, R: Value>(value: ModelResult<T>, spec: &VarSpec) -> ModelResult<R> {
+        R::from_scalar(value?.to_scalar()).ok_or_else(|| wrong_type(spec))
+    }
+
+    /// `value` (of the requested type) as the bound type `T`.
+    #[inline]
+    pub fn accept<X: Value, T: Value>(value: X, spec: &VarSpec) -> ModelResult<T> {
+        T::from_scalar(value.to_scalar()).ok_or_else(|| wrong_type(spec))
+    }
+
+    /// Calls a get hook.
+    #[inline]
+    pub fn get<M, T: Value>(model: &mut M, hook: fn(&mut M) -> ModelResult<T>) -> ModelResult<T> {
+        hook(model)
+    }
+
+    /// Calls a set hook with `value` converted to its type.
+    #[inline]
+    pub fn set<M, X: Value, T: Value>(
+        model: &mut M,
+        hook: fn(&mut M, T) -> ModelResult,
+        value: X,
+        spec: &VarSpec,
+    ) -> ModelResult {
+        hook(model, accept(value, spec)?)
+    }
+
+    /// Calls a check hook (variable name, new value) before a bound field is written.
+    #[inline]
+    pub fn check<T: Value>(
+        hook: fn(&'static str, T) -> ModelResult,
+        spec: &VarSpec,
+        value: T,
+    ) -> ModelResult {
+        hook(spec.name, value)
+    }
+
+    /// The error of a read-only variable.
+    pub fn read_only(spec: &VarSpec) -> ModelResult {
+        Err(ModelError::error(format!(
+            "{} is computed and cannot be set",
+            spec.name
+        )))
+    }
+
+    /// The error of an unknown value reference.
+    pub fn unknown(vr: u32) -> ModelError {
+        ModelError::error(format!("unknown value reference {vr}"))
+    }
+}
+
+/// One binding of [`variables!`](crate::variables): the get expression or the set statement
+/// of a row (not used directly).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_binding {
+    (get $m:ident; get $get:expr $(, set $set:expr)?) => {
+        $crate::vars::bind::get($m, $get)
+    };
+    (set $m:ident, $x:ident, $spec:ident; get $get:expr) => {
+        $crate::vars::bind::read_only($spec)
+    };
+    (set $m:ident, $x:ident, $spec:ident; get $get:expr, set $set:expr) => {
+        $crate::vars::bind::set($m, $set, $x, $spec)
+    };
+    (get $m:ident; $($f:ident).+ $([$i:literal])? $(, $hook:ident $h:expr)?) => {
+        $crate::ModelResult::Ok($m.$($f).+ $([$i])?)
+    };
+    (set $m:ident, $x:ident, $spec:ident; $($f:ident).+ $([$i:literal])?) => {{
+        $m.$($f).+ $([$i])? = $crate::vars::bind::accept($x, $spec)?;
+        $crate::ModelResult::Ok(())
+    }};
+    (set $m:ident, $x:ident, $spec:ident; $($f:ident).+ $([$i:literal])?, set $set:expr) => {
+        $crate::vars::bind::set($m, $set, $x, $spec)
+    };
+    (set $m:ident, $x:ident, $spec:ident; $($f:ident).+ $([$i:literal])?, check $check:expr) => {{
+        let value = $crate::vars::bind::accept($x, $spec)?;
+        $crate::vars::bind::check($check, $spec, value)?;
+        $m.$($f).+ $([$i])? = value;
+        $crate::ModelResult::Ok(())
+    }};
+}
+
 /// Declares the value-reference enum of a model and its variable table together, so that they
 /// cannot drift apart. Value references are the row positions, 0, 1, 2, ...
 ///
@@ -313,9 +469,42 @@ impl VarSpec {
 /// assert_eq!(Vr::from_vr(1), Some(Vr::Y));
 /// assert_eq!(Vr::VARIABLES[1].name, "y");
 /// ```
+///
+/// With `for Model` every row also binds its variable into the model, after a second `=>`, and
+/// the macro writes the get/set code (`Vr::get`, `Vr::set`; the model's `get_real` etc. call
+/// them). The Rust type of the binding is the variable's type (`f64`, `i32`, `bool`). A binding
+/// is one of
+/// - `(field.path)` or `(field.path[i])`: read and written in place;
+/// - `(field.path, check hook)`: as above, `hook(name, value) -> ModelResult` vets the value
+///   before it is written;
+/// - `(field.path, set hook)`: read in place, written by `hook(&mut model, value) -> ModelResult`;
+/// - `(get hook)`: computed by `hook(&mut model) -> ModelResult<T>`, read-only;
+/// - `(get hook, set hook)`: both through hooks.
+///
+/// ```
+/// use fmi2_export::{variables, Causality, ModelResult, VarSpec};
+/// #[derive(Default)]
+/// pub struct Lag { u: [f64; 1], y: f64, n: i32 }
+/// variables! {
+///     /// Value references of a first-order lag.
+///     pub enum Vr for Lag {
+///         U => VarSpec::real("u", Causality::Input).start(0.0) => (u[0]),
+///         Y => VarSpec::real("y", Causality::Output) => (get |m| Ok(2.0 * m.y)),
+///         N => VarSpec::integer("n", Causality::Parameter).start_int(1)
+///             => (n, check |name, n| if n > 0 { Ok(()) } else {
+///                 Err(fmi2_export::ModelError::error(format!("{name} must be > 0")))
+///             }),
+///     }
+/// }
+/// let mut lag = Lag::default();
+/// Vr::set_vr(&mut lag, 0, 0.5).unwrap();
+/// assert_eq!(Vr::get_vr::<f64>(&mut lag, 0), Ok(0.5));
+/// assert!(Vr::set_vr(&mut lag, 2, 0).is_err());
+/// assert!(Vr::get_vr::<i32>(&mut lag, 0).is_err());
+/// ```
 #[macro_export]
 macro_rules! variables {
-    ($(#[$meta:meta])* $vis:vis enum $name:ident { $($variant:ident => $spec:expr),+ $(,)? }) => {
+    (@table $(#[$meta:meta])* $vis:vis enum $name:ident { $($variant:ident => $spec:expr),+ }) => {
         $(#[$meta])*
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
         #[repr(u32)]
@@ -336,6 +525,56 @@ macro_rules! variables {
             /// The row of the variable table of this variant.
             pub fn spec(self) -> &'static $crate::VarSpec {
                 &Self::VARIABLES[self as usize]
+            }
+        }
+    };
+    ($(#[$meta:meta])* $vis:vis enum $name:ident { $($variant:ident => $spec:expr),+ $(,)? }) => {
+        $crate::variables!(@table $(#[$meta])* $vis enum $name { $($variant => $spec),+ });
+    };
+    ($(#[$meta:meta])* $vis:vis enum $name:ident for $model:ty {
+        $($variant:ident => $spec:expr => ($($binding:tt)+)),+ $(,)?
+    }) => {
+        $crate::variables!(@table $(#[$meta])* $vis enum $name { $($variant => $spec),+ });
+
+        impl $name {
+            /// Reads the variable from `model`, as the requested type `T`.
+            pub fn get<T: $crate::vars::Value>(self, model: &mut $model) -> $crate::ModelResult<T> {
+                let spec = self.spec();
+                match self {
+                    $($name::$variant => $crate::vars::bind::convert(
+                        $crate::__fmi2_binding!(get model; $($binding)+),
+                        spec,
+                    ),)+
+                }
+            }
+
+            /// Writes the variable into `model`.
+            pub fn set<T: $crate::vars::Value>(
+                self,
+                model: &mut $model,
+                value: T,
+            ) -> $crate::ModelResult {
+                let spec = self.spec();
+                match self {
+                    $($name::$variant => $crate::__fmi2_binding!(set model, value, spec; $($binding)+),)+
+                }
+            }
+
+            /// [`Self::get`] by value reference.
+            pub fn get_vr<T: $crate::vars::Value>(
+                model: &mut $model,
+                vr: u32,
+            ) -> $crate::ModelResult<T> {
+                Self::from_vr(vr).ok_or_else(|| $crate::vars::bind::unknown(vr))?.get(model)
+            }
+
+            /// [`Self::set`] by value reference.
+            pub fn set_vr<T: $crate::vars::Value>(
+                model: &mut $model,
+                vr: u32,
+                value: T,
+            ) -> $crate::ModelResult {
+                Self::from_vr(vr).ok_or_else(|| $crate::vars::bind::unknown(vr))?.set(model, value)
             }
         }
     };

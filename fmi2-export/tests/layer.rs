@@ -853,7 +853,7 @@ fn model_description_of_the_lag_is_sound() {
         "{xml}"
     );
     assert!(xml.contains("derivative=\"3\""));
-    assert!(xml.contains(&fmi2_export::xml::guid::<Lag>()));
+    assert!(xml.contains(fmi2_export::xml::guid::<Lag>()));
     // The GUID follows the interface: rendered once per process, the same string afterwards.
     assert!(std::ptr::eq(
         fmi2_export::xml::guid::<Lag>(),

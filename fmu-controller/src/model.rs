@@ -24,7 +24,7 @@ use crate::vars::Vr;
 /// outputs it holds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Controller {
-    inputs: ControllerInputs,
+    pub(crate) inputs: ControllerInputs,
     core: SampledController,
     /// The outputs held since the last step (or since initialization).
     held: ControllerOutputs,
@@ -43,7 +43,10 @@ impl Controller {
         &self.core
     }
 
-    fn with_params(&mut self, change: impl FnOnce(&mut ControllerParams)) -> ModelResult {
+    pub(crate) fn with_params(
+        &mut self,
+        change: impl FnOnce(&mut ControllerParams),
+    ) -> ModelResult {
         let mut state: ControllerState = self.core.state().clone();
         change(&mut state.params);
         // Validation names the offending variable; nothing changes on error.
@@ -55,7 +58,7 @@ impl Controller {
 
     /// Output `i` (0..6: tau_1..3, U_1..3): the held value, or in Initialization Mode the
     /// law at the current inputs with I = 0.
-    fn output(&self, i: usize) -> ModelResult<f64> {
+    pub(crate) fn output(&self, i: usize) -> ModelResult<f64> {
         let pick = |o: &ControllerOutputs| if i < 3 { o.tau[i] } else { o.u[i - 3] };
         if self.initialized {
             Ok(pick(&self.held))
@@ -66,14 +69,6 @@ impl Controller {
                 .map_err(|e| ModelError::error(e.to_string()))
         }
     }
-}
-
-fn vr(vr: u32) -> ModelResult<Vr> {
-    Vr::from_vr(vr).ok_or_else(|| ModelError::error(format!("unknown value reference {vr}")))
-}
-
-fn wrong_type(v: Vr) -> ModelError {
-    ModelError::error(format!("variable {} has another type", v.spec().name))
 }
 
 impl Fmi2Model for Controller {
@@ -101,76 +96,20 @@ impl Fmi2Model for Controller {
         }
     }
 
-    fn get_real(&mut self, r: u32) -> ModelResult<f64> {
-        let v = vr(r)?;
-        let p = self.core.params();
-        let i = &self.inputs;
-        Ok(match v {
-            Vr::QRef1 | Vr::QRef2 | Vr::QRef3 => i.q_ref[v as usize - Vr::QRef1 as usize],
-            Vr::QdRef1 | Vr::QdRef2 | Vr::QdRef3 => i.qd_ref[v as usize - Vr::QdRef1 as usize],
-            Vr::Q1 | Vr::Q2 | Vr::Q3 => i.q[v as usize - Vr::Q1 as usize],
-            Vr::Qd1 | Vr::Qd2 | Vr::Qd3 => i.qd[v as usize - Vr::Qd1 as usize],
-            Vr::Tau1 | Vr::Tau2 | Vr::Tau3 | Vr::U1 | Vr::U2 | Vr::U3 => {
-                self.output(v as usize - Vr::Tau1 as usize)?
-            }
-            Vr::Alpha => p.alpha,
-            Vr::Ku => p.ku,
-            Vr::Kp => p.kp,
-            Vr::Kd => p.kd,
-            Vr::Ki => p.ki,
-            Vr::Ka => p.ka,
-            Vr::C1 | Vr::C2 | Vr::C3 | Vr::C4 => p.centres[v as usize - Vr::C1 as usize],
-            Vr::TauMax => p.tau_max,
-            Vr::PidKp => p.pid_kp,
-            Vr::PidKi => p.pid_ki,
-            Vr::PidKd => p.pid_kd,
-            Vr::Mode | Vr::TypeReducer => return Err(wrong_type(v)),
-        })
+    fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
+        Vr::get_vr(self, vr)
     }
 
-    fn set_real(&mut self, r: u32, x: f64) -> ModelResult {
-        let v = vr(r)?;
-        let i = &mut self.inputs;
-        match v {
-            Vr::QRef1 | Vr::QRef2 | Vr::QRef3 => i.q_ref[v as usize - Vr::QRef1 as usize] = x,
-            Vr::QdRef1 | Vr::QdRef2 | Vr::QdRef3 => i.qd_ref[v as usize - Vr::QdRef1 as usize] = x,
-            Vr::Q1 | Vr::Q2 | Vr::Q3 => i.q[v as usize - Vr::Q1 as usize] = x,
-            Vr::Qd1 | Vr::Qd2 | Vr::Qd3 => i.qd[v as usize - Vr::Qd1 as usize] = x,
-            Vr::Alpha => self.with_params(|p| p.alpha = x)?,
-            Vr::Ku => self.with_params(|p| p.ku = x)?,
-            Vr::Kp => self.with_params(|p| p.kp = x)?,
-            Vr::Kd => self.with_params(|p| p.kd = x)?,
-            Vr::Ki => self.with_params(|p| p.ki = x)?,
-            Vr::Ka => self.with_params(|p| p.ka = x)?,
-            Vr::C1 | Vr::C2 | Vr::C3 | Vr::C4 => {
-                self.with_params(|p| p.centres[v as usize - Vr::C1 as usize] = x)?
-            }
-            Vr::TauMax => self.with_params(|p| p.tau_max = x)?,
-            Vr::PidKp => self.with_params(|p| p.pid_kp = x)?,
-            Vr::PidKi => self.with_params(|p| p.pid_ki = x)?,
-            Vr::PidKd => self.with_params(|p| p.pid_kd = x)?,
-            Vr::Tau1 | Vr::Tau2 | Vr::Tau3 | Vr::U1 | Vr::U2 | Vr::U3 => {
-                return Err(ModelError::error("outputs cannot be set"));
-            }
-            Vr::Mode | Vr::TypeReducer => return Err(wrong_type(v)),
-        }
-        Ok(())
+    fn set_real(&mut self, vr: u32, value: f64) -> ModelResult {
+        Vr::set_vr(self, vr, value)
     }
 
-    fn get_integer(&mut self, r: u32) -> ModelResult<i32> {
-        match vr(r)? {
-            Vr::Mode => Ok(self.core.params().mode),
-            Vr::TypeReducer => Ok(self.core.params().type_reducer),
-            v => Err(wrong_type(v)),
-        }
+    fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
+        Vr::get_vr(self, vr)
     }
 
-    fn set_integer(&mut self, r: u32, x: i32) -> ModelResult {
-        match vr(r)? {
-            Vr::Mode => self.with_params(|p| p.mode = x),
-            Vr::TypeReducer => self.with_params(|p| p.type_reducer = x),
-            v => Err(wrong_type(v)),
-        }
+    fn set_integer(&mut self, vr: u32, value: i32) -> ModelResult {
+        Vr::set_vr(self, vr, value)
     }
 
     fn exit_initialization(&mut self) -> ModelResult {

@@ -27,24 +27,24 @@
 //!   layer tells the model its interface, and a Model Exchange instance draws no reading.
 
 use delta::sensor::{SensorNoise, StandardNormal};
-use delta::{EndStops, Plant, PlantState, RobotParams};
+use delta::{Plant, PlantState};
 use fmi2_export::{Fmi2Model, ModelError, ModelInfo, ModelResult, VarSpec};
 use serde::{Deserialize, Serialize};
 
-use crate::vars::{FIRST_NOISE_PARAM, FIRST_ROBOT_PARAM, FIRST_STOP_PARAM, Vr};
+use crate::vars::Vr;
 
 /// The plant FMU's model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DeltaRobot {
-    plant: Plant,
-    q0: [f64; 3],
-    qd0: [f64; 3],
-    tau: [f64; 3],
+    pub(crate) plant: Plant,
+    pub(crate) q0: [f64; 3],
+    pub(crate) qd0: [f64; 3],
+    pub(crate) tau: [f64; 3],
     initialized: bool,
     /// The sensor noise levels `q_noise`, `qd_noise`.
-    noise: SensorNoise,
+    pub(crate) noise: SensorNoise,
     /// `seed` (>= 0): the noise generator starts from it at `fmi2ExitInitializationMode`.
-    seed: i32,
+    pub(crate) seed: i32,
     /// The noise generator (its state is part of the FMU state).
     normal: StandardNormal,
     /// The noisy outputs `[q_1..3, qd_1..3]` of the current communication point; `None`: the
@@ -60,7 +60,7 @@ pub struct DeltaRobot {
     platform: Option<[f64; 3]>,
 }
 
-fn err(e: impl std::fmt::Display) -> ModelError {
+pub(crate) fn err(e: impl std::fmt::Display) -> ModelError {
     ModelError::error(e.to_string())
 }
 
@@ -70,7 +70,7 @@ impl DeltaRobot {
         &self.plant
     }
 
-    fn platform(&mut self, axis: usize) -> ModelResult<f64> {
+    pub(crate) fn platform(&mut self, axis: usize) -> ModelResult<f64> {
         let x = match self.platform {
             Some(x) => x,
             None => {
@@ -89,16 +89,39 @@ impl DeltaRobot {
             .then(|| self.noise.measure(&self.plant.state, &mut self.normal))
     }
 
-    fn noise_param_name(v: Vr) -> &'static str {
-        SensorNoise::NAMES[v as usize - FIRST_NOISE_PARAM as usize]
+    /// Output `i` of `[q_1..3, qd_1..3]`: the sensor reading, or the state.
+    pub(crate) fn output(&self, i: usize) -> f64 {
+        let s = &self.plant.state;
+        match &self.reading {
+            Some(reading) => reading[i],
+            None if i < 3 => s.q[i],
+            None => s.qd[i - 3],
+        }
     }
 
-    fn robot_param_name(v: Vr) -> &'static str {
-        RobotParams::NAMES[v as usize - FIRST_ROBOT_PARAM as usize]
+    /// Joint acceleration `i` from the forward dynamics at the current state and torque.
+    pub(crate) fn acceleration(&mut self, i: usize) -> ModelResult<f64> {
+        let dx = self
+            .plant
+            .derivatives(&self.plant.state, self.tau)
+            .map_err(err)?;
+        Ok(dx[3 + i])
     }
 
-    fn stop_param_name(v: Vr) -> &'static str {
-        EndStops::NAMES[v as usize - FIRST_STOP_PARAM as usize]
+    /// Changes the initial state `(q0, qd0)`; the state is the initial one until
+    /// initialization ends.
+    pub(crate) fn set_initial_state(
+        &mut self,
+        change: impl FnOnce(&mut PlantState),
+    ) -> ModelResult {
+        let mut s = PlantState {
+            q: self.q0,
+            qd: self.qd0,
+        };
+        change(&mut s);
+        (self.q0, self.qd0) = (s.q, s.qd);
+        self.plant.state = s;
+        Ok(())
     }
 }
 
@@ -142,110 +165,24 @@ impl Fmi2Model for DeltaRobot {
         }
     }
 
-    fn get_real(&mut self, r: u32) -> ModelResult<f64> {
-        let v = Vr::from_vr(r).ok_or_else(|| err(format!("unknown value reference {r}")))?;
-        let s = &self.plant.state;
-        Ok(match v {
-            Vr::Tau1 | Vr::Tau2 | Vr::Tau3 => self.tau[v as usize - Vr::Tau1 as usize],
-            Vr::Q1 | Vr::Q2 | Vr::Q3 | Vr::Qd1 | Vr::Qd2 | Vr::Qd3 => {
-                let i = v as usize - Vr::Q1 as usize;
-                match &self.reading {
-                    Some(reading) => reading[i],
-                    None if i < 3 => s.q[i],
-                    None => s.qd[i - 3],
-                }
-            }
-            Vr::X | Vr::Y | Vr::Z => self.platform(v as usize - Vr::X as usize)?,
-            Vr::DerQ1 | Vr::DerQ2 | Vr::DerQ3 => s.qd[v as usize - Vr::DerQ1 as usize],
-            Vr::DerQd1 | Vr::DerQd2 | Vr::DerQd3 => {
-                let dx = self.plant.derivatives(s, self.tau).map_err(err)?;
-                dx[3 + v as usize - Vr::DerQd1 as usize]
-            }
-            Vr::Q01 | Vr::Q02 | Vr::Q03 => self.q0[v as usize - Vr::Q01 as usize],
-            Vr::Qd01 | Vr::Qd02 | Vr::Qd03 => self.qd0[v as usize - Vr::Qd01 as usize],
-            Vr::HMax => self.plant.h_max,
-            Vr::QNoise => self.noise.q_std,
-            Vr::QdNoise => self.noise.qd_std,
-            Vr::Seed => return Err(err("seed is an Integer variable")),
-            Vr::QMin | Vr::QMax | Vr::KStop | Vr::DStop => self
-                .plant
-                .stops
-                .get(Self::stop_param_name(v))
-                .ok_or_else(|| err("unknown end-stop parameter"))?,
-            _ => self
-                .plant
-                .params
-                .get(Self::robot_param_name(v))
-                .ok_or_else(|| err("unknown robot parameter"))?,
-        })
+    fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
+        Vr::get_vr(self, vr)
     }
 
-    fn set_real(&mut self, r: u32, x: f64) -> ModelResult {
-        let v = Vr::from_vr(r).ok_or_else(|| err(format!("unknown value reference {r}")))?;
-        if !matches!(v, Vr::Tau1 | Vr::Tau2 | Vr::Tau3) {
-            self.platform = None;
-        }
-        match v {
-            Vr::Tau1 | Vr::Tau2 | Vr::Tau3 => self.tau[v as usize - Vr::Tau1 as usize] = x,
-            Vr::Q01 | Vr::Q02 | Vr::Q03 => {
-                self.q0[v as usize - Vr::Q01 as usize] = x;
-                self.plant.state.q = self.q0;
-            }
-            Vr::Qd01 | Vr::Qd02 | Vr::Qd03 => {
-                self.qd0[v as usize - Vr::Qd01 as usize] = x;
-                self.plant.state.qd = self.qd0;
-            }
-            Vr::HMax => {
-                // At least delta::H_MAX_FLOOR: with delta::MAX_SUB_STEPS per step, every
-                // fmi2DoStep does bounded work.
-                delta::check_h_max(x).map_err(err)?;
-                self.plant.h_max = x;
-            }
-            Vr::QNoise | Vr::QdNoise => {
-                SensorNoise::check(Self::noise_param_name(v), x).map_err(err)?;
-                match v {
-                    Vr::QNoise => self.noise.q_std = x,
-                    _ => self.noise.qd_std = x,
-                }
-            }
-            Vr::Seed => return Err(err("seed is an Integer variable")),
-            Vr::Q1 | Vr::Q2 | Vr::Q3 | Vr::Qd1 | Vr::Qd2 | Vr::Qd3 | Vr::X | Vr::Y | Vr::Z => {
-                return Err(err("outputs are computed; set q0_i / qd0_i instead"));
-            }
-            Vr::DerQ1 | Vr::DerQ2 | Vr::DerQ3 | Vr::DerQd1 | Vr::DerQd2 | Vr::DerQd3 => {
-                return Err(err("derivatives are computed"));
-            }
-            Vr::QMin | Vr::QMax | Vr::KStop | Vr::DStop => {
-                // Checked together when initialization ends (q_min < q_max couples two values).
-                let name = Self::stop_param_name(v);
-                self.plant.stops.set(name, x).map_err(err)?;
-            }
-            _ => {
-                // Robot parameters are checked together when initialization ends: single
-                // values may pass through combinations that make no robot on the way.
-                let name = Self::robot_param_name(v);
-                self.plant.params.set(name, x).map_err(err)?;
-            }
-        }
-        Ok(())
+    fn set_real(&mut self, vr: u32, value: f64) -> ModelResult {
+        // Parameters and the initial state move the platform. Robot parameters and end stops
+        // are checked together when initialization ends: single values may pass through
+        // combinations that make no robot on the way.
+        self.platform = None;
+        Vr::set_vr(self, vr, value)
     }
 
-    fn get_integer(&mut self, r: u32) -> ModelResult<i32> {
-        match Vr::from_vr(r) {
-            Some(Vr::Seed) => Ok(self.seed),
-            _ => Err(err(format!("no Integer variable with value reference {r}"))),
-        }
+    fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
+        Vr::get_vr(self, vr)
     }
 
-    fn set_integer(&mut self, r: u32, x: i32) -> ModelResult {
-        match Vr::from_vr(r) {
-            Some(Vr::Seed) if x < 0 => Err(err(format!("seed = {x} must be >= 0"))),
-            Some(Vr::Seed) => {
-                self.seed = x;
-                Ok(())
-            }
-            _ => Err(err(format!("no Integer variable with value reference {r}"))),
-        }
+    fn set_integer(&mut self, vr: u32, value: i32) -> ModelResult {
+        Vr::set_vr(self, vr, value)
     }
 
     fn exit_initialization(&mut self) -> ModelResult {

@@ -1,14 +1,13 @@
 //! The committed modelDescription/delta_robot.xml is the render of the variable table; the
-//! table agrees with the `delta` crate's parameter names, units and defaults (docs/model.md
+//! table's start values are the `delta` crate's defaults, each row bound to its own value (docs/model.md
 //! sections 2.3, 2.4 and 2.6).
 
 use std::path::Path;
 
-use delta::sensor::SensorNoise;
-use delta::{EndStops, RobotParams};
 use delta_robot::DeltaRobot;
-use delta_robot::vars::{FIRST_NOISE_PARAM, FIRST_ROBOT_PARAM, FIRST_STOP_PARAM, Vr};
-use fmi2_export::ScalarType;
+use delta_robot::vars::Vr;
+use fmi2_export::vars::TypeKind;
+use fmi2_export::{Causality, Fmi2Model, ScalarType};
 
 #[test]
 fn committed_model_description_matches_the_variable_table() {
@@ -22,44 +21,46 @@ fn start_values_are_those_of_the_table() {
 }
 
 #[test]
-fn robot_parameters_follow_the_spec_table() {
-    let defaults = RobotParams::default();
-    for (i, (name, unit)) in RobotParams::NAMES
+fn each_parameter_is_bound_to_its_own_value() {
+    // Setting one parameter changes that parameter, and only it, as every other row reads it.
+    let params: Vec<Vr> = Vr::ALL
         .iter()
-        .zip(RobotParams::UNITS)
-        .enumerate()
-    {
-        let spec = Vr::VARIABLES[FIRST_ROBOT_PARAM as usize + i];
-        assert_eq!(spec.name, *name);
-        assert_eq!(spec.unit, Some(unit), "{name}");
-        assert_eq!(spec.ty, ScalarType::Real(defaults.get(name)), "{name}");
+        .copied()
+        .filter(|v| {
+            v.spec().causality == Causality::Parameter && v.spec().ty.kind() == TypeKind::Real
+        })
+        .collect();
+    for &v in &params {
+        let mut model = DeltaRobot::instantiate();
+        let before: Vec<f64> = params.iter().map(|p| p.get(&mut model).unwrap()).collect();
+        let new = before[params.iter().position(|p| *p == v).unwrap()] * 1.5 + 0.125;
+        v.set(&mut model, new).unwrap();
+        for (p, old) in params.iter().zip(&before) {
+            let now: f64 = p.get(&mut model).unwrap();
+            let expected = if *p == v { new } else { *old };
+            assert_eq!(
+                now,
+                expected,
+                "{} after setting {}",
+                p.spec().name,
+                v.spec().name
+            );
+        }
     }
+    // The rows reach the delta crate's values.
+    let mut model = DeltaRobot::instantiate();
+    Vr::LRod.set(&mut model, 0.7).unwrap();
+    Vr::KStop.set(&mut model, 7.0).unwrap();
+    Vr::G.set(&mut model, 1.5).unwrap();
+    assert_eq!(model.plant().params.l_rod, 0.7);
+    assert_eq!(model.plant().stops.k_stop, 7.0);
+    assert_eq!(model.plant().params.g, 1.5);
 }
 
 #[test]
-fn end_stop_parameters_follow_the_delta_crate() {
-    let defaults = EndStops::default();
-    for (i, (name, unit)) in EndStops::NAMES.iter().zip(EndStops::UNITS).enumerate() {
-        let spec = Vr::VARIABLES[FIRST_STOP_PARAM as usize + i];
-        assert_eq!(spec.name, *name);
-        assert_eq!(spec.unit, Some(unit), "{name}");
-        assert_eq!(spec.ty, ScalarType::Real(defaults.get(name)), "{name}");
-        assert_eq!(spec.causality, fmi2_export::Causality::Parameter, "{name}");
-    }
-}
-
-#[test]
-fn noise_parameters_follow_the_sensor_model_and_come_last() {
-    for (i, (name, unit)) in SensorNoise::NAMES
-        .iter()
-        .zip(SensorNoise::UNITS)
-        .enumerate()
-    {
-        let spec = Vr::VARIABLES[FIRST_NOISE_PARAM as usize + i];
-        assert_eq!(spec.name, *name);
-        assert_eq!(spec.unit, Some(unit), "{name}");
-        assert_eq!(spec.ty, ScalarType::Real(Some(0.0)), "{name}");
-        assert_eq!(spec.causality, fmi2_export::Causality::Parameter, "{name}");
+fn noise_parameters_come_last() {
+    for v in [Vr::QNoise, Vr::QdNoise] {
+        assert_eq!(v.spec().ty, ScalarType::Real(Some(0.0)));
     }
     let seed = Vr::Seed.spec();
     assert_eq!(seed.name, "seed");

@@ -69,7 +69,7 @@ impl Memo {
 pub struct DeltaTrajectory {
     /// The geometry (`R_base`, `r_platform`, `l_arm`, `l_rod`) the reference is inverted for;
     /// the other robot parameters stay at their defaults and are not used.
-    params: RobotParams,
+    pub(crate) params: RobotParams,
     /// The time of the outputs (s).
     time: f64,
     /// The reference at `time` for `params`, once computed.
@@ -115,7 +115,7 @@ impl DeltaTrajectory {
         self.time
     }
 
-    fn sample(&mut self) -> ModelResult<Sample> {
+    pub(crate) fn sample(&mut self) -> ModelResult<Sample> {
         match self.sample {
             Some(s) => Ok(s),
             None => {
@@ -169,29 +169,15 @@ impl Fmi2Model for DeltaTrajectory {
         self.memo = memo;
     }
 
-    fn get_real(&mut self, r: u32) -> ModelResult<f64> {
-        let v = Vr::from_vr(r).ok_or_else(|| err(format!("unknown value reference {r}")))?;
-        match v {
-            Vr::RBase | Vr::RPlatform | Vr::LArm | Vr::LRod => self
-                .params
-                .get(v.spec().name)
-                .ok_or_else(|| err("unknown geometry parameter")),
-            _ => Ok(self.sample()?[v as usize]),
-        }
+    fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
+        Vr::get_vr(self, vr)
     }
 
-    fn set_real(&mut self, r: u32, x: f64) -> ModelResult {
-        let v = Vr::from_vr(r).ok_or_else(|| err(format!("unknown value reference {r}")))?;
-        match v {
-            Vr::RBase | Vr::RPlatform | Vr::LArm | Vr::LRod => {
-                // Checked together when initialization ends: single values may pass through
-                // combinations that make no robot on the way.
-                self.params.set(v.spec().name, x).map_err(err)?;
-                self.sample = None;
-                Ok(())
-            }
-            _ => Err(err("the reference outputs are computed")),
-        }
+    fn set_real(&mut self, vr: u32, value: f64) -> ModelResult {
+        // Geometry is checked as a whole when initialization ends: single values may pass
+        // through combinations that make no robot on the way.
+        self.sample = None;
+        Vr::set_vr(self, vr, value)
     }
 
     fn enter_initialization(&mut self, start_time: f64) -> ModelResult {

@@ -3,6 +3,8 @@
 
 use fmi2_export::{Causality, VarSpec, variables};
 
+use crate::model::DeltaTrajectory;
+
 /// The geometry the joint reference is inverted for.
 const GEOMETRY: &[&str] = &["R_base", "r_platform", "l_arm", "l_rod"];
 
@@ -34,19 +36,32 @@ const fn length(name: &'static str, start: f64, description: &'static str) -> Va
 
 variables! {
     /// Value references of the reference FMU.
-    pub enum Vr {
-        QRef1 => joint("q_ref_1", "rad", "reference angle of joint 1, IK of the desired platform position"),
-        QRef2 => joint("q_ref_2", "rad", "reference angle of joint 2"),
-        QRef3 => joint("q_ref_3", "rad", "reference angle of joint 3"),
-        QdRef1 => joint("qd_ref_1", "rad/s", "reference rate of joint 1, J^-1 Xdot"),
-        QdRef2 => joint("qd_ref_2", "rad/s", "reference rate of joint 2"),
-        QdRef3 => joint("qd_ref_3", "rad/s", "reference rate of joint 3"),
-        XRef => platform("x_ref", "desired platform x: 0.1 cos(pi/2 t + pi) + 0.1 (Eq. 16)"),
-        YRef => platform("y_ref", "desired platform y: 0.1 sin(pi/2 t + pi)"),
-        ZRef => platform("z_ref", "desired platform z: -0.025 sin(2 pi t) - 0.6769"),
-        RBase => length("R_base", 0.200, "base radius the reference is inverted for, centre to shoulder axis"),
-        RPlatform => length("r_platform", 0.045, "platform radius the reference is inverted for"),
-        LArm => length("l_arm", 0.350, "active arm length the reference is inverted for"),
-        LRod => length("l_rod", 0.750, "passive rod length the reference is inverted for"),
+    pub enum Vr for DeltaTrajectory {
+        QRef1 => joint("q_ref_1", "rad", "reference angle of joint 1, IK of the desired platform position")
+            => (get |m| Ok(m.sample()?[0])),
+        QRef2 => joint("q_ref_2", "rad", "reference angle of joint 2")
+            => (get |m| Ok(m.sample()?[1])),
+        QRef3 => joint("q_ref_3", "rad", "reference angle of joint 3")
+            => (get |m| Ok(m.sample()?[2])),
+        QdRef1 => joint("qd_ref_1", "rad/s", "reference rate of joint 1, J^-1 Xdot")
+            => (get |m| Ok(m.sample()?[3])),
+        QdRef2 => joint("qd_ref_2", "rad/s", "reference rate of joint 2")
+            => (get |m| Ok(m.sample()?[4])),
+        QdRef3 => joint("qd_ref_3", "rad/s", "reference rate of joint 3")
+            => (get |m| Ok(m.sample()?[5])),
+        XRef => platform("x_ref", "desired platform x: 0.1 cos(pi/2 t + pi) + 0.1 (Eq. 16)")
+            => (get |m| Ok(m.sample()?[6])),
+        YRef => platform("y_ref", "desired platform y: 0.1 sin(pi/2 t + pi)")
+            => (get |m| Ok(m.sample()?[7])),
+        ZRef => platform("z_ref", "desired platform z: -0.025 sin(2 pi t) - 0.6769")
+            => (get |m| Ok(m.sample()?[8])),
+        RBase => length("R_base", 0.200, "base radius the reference is inverted for, centre to shoulder axis")
+            => (params.r_base),
+        RPlatform => length("r_platform", 0.045, "platform radius the reference is inverted for")
+            => (params.r_platform),
+        LArm => length("l_arm", 0.350, "active arm length the reference is inverted for")
+            => (params.l_arm),
+        LRod => length("l_rod", 0.750, "passive rod length the reference is inverted for")
+            => (params.l_rod),
     }
 }
