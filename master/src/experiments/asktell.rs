@@ -281,7 +281,7 @@ pub fn tell(dir: &Path, files: &[PathBuf]) -> Result<usize> {
         return Err(Error::config(
             "tell",
             format!(
-                "no result for candidate row{} {} of generation {generation} ({} of {})",
+                "no results for candidate row{} {} of generation {generation} ({} of {})",
                 if missing.len() > 1 { "s" } else { "" },
                 missing.join(", "),
                 missing.len(),

@@ -73,6 +73,7 @@ pub struct ScenarioSet {
 #[serde(deny_unknown_fields)]
 pub struct ScenarioFile {
     /// `[[scenario]]` tables.
+    #[serde(default)]
     pub scenario: Vec<Scenario>,
 }
 
