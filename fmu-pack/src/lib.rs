@@ -462,6 +462,28 @@ pub fn build_and_pack(fmus: &[FmuCrate], out_dir: &Path) -> Result<Vec<PathBuf>,
     Ok(packed.into_iter().map(|(p, _)| p).collect())
 }
 
+/// Builds and packs one FMU crate that is not in [`FMUS`] (a test-only FMU such as
+/// `fmu-faulty`) into `out_dir`, without a cross-check folder. Returns the .fmu path.
+pub fn build_and_pack_one(
+    model_identifier: &'static str,
+    package: &'static str,
+    out_dir: &Path,
+) -> Result<PathBuf, PackError> {
+    let fmu = FmuCrate {
+        model_identifier,
+        package,
+        cross_check: CrossCheck {
+            inputs: &[],
+            input_rows: &[],
+            recorded: &[],
+            output_interval: 0.0,
+            description: "",
+        },
+    };
+    build(&[fmu])?;
+    pack(&fmu, out_dir).map(|(path, _)| path)
+}
+
 /// Builds and packs every FMU of the workspace into `out_dir`.
 pub fn build_and_pack_all(out_dir: &Path) -> Result<Vec<PathBuf>, PackError> {
     build_and_pack(FMUS, out_dir)

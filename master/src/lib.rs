@@ -2,6 +2,7 @@
 pub mod bench;
 pub mod direct;
 pub mod experiments;
+pub mod isolate;
 pub mod objectives;
 pub mod paper_system;
 pub mod reference;

@@ -49,6 +49,18 @@ struct SystemArgs {
     /// Print every message the FMUs log.
     #[arg(long)]
     verbose: bool,
+    /// Run closed loops in worker processes, so that an FMU that crashes or hangs fails only
+    /// its run; the default when the system holds an FMU that is not one of this project's
+    /// three (told by modelIdentifier and GUID).
+    #[arg(long, conflicts_with = "in_process")]
+    isolate: bool,
+    /// Run closed loops in this process even with FMUs that are not ours (no crash protection).
+    #[arg(long, conflicts_with = "run_timeout")]
+    in_process: bool,
+    /// Wall-clock limit of one closed-loop run; a run past it is killed and fails. Implies
+    /// isolation.
+    #[arg(long, value_name = "SECONDS")]
+    run_timeout: Option<f64>,
 }
 
 #[derive(Args, Clone)]
@@ -215,6 +227,9 @@ enum Command {
         #[arg(long, value_name = "CANDIDATES")]
         tuning: Option<usize>,
     },
+    /// Serve closed-loop runs to a master over stdin/stdout (started by isolation).
+    #[command(hide = true)]
+    Worker,
     /// Build the FMU crates and pack the .fmu files (from inside the project's workspace).
     Pack {
         /// Output directory (default: target/fmu).
@@ -332,8 +347,11 @@ fn simulate(args: &SystemArgs, out: &Path) -> Result<bool> {
     let label = config.origin.label.clone();
     let algorithm = config.algorithm;
     let system = Arc::new(System::new(config)?);
-    let mut runner = Runner::new(Arc::clone(&system))?;
-    let run = runner.run(&[], &mut |_, _| StepControl::Continue);
+    set_isolation(args)?;
+    let run = match master::isolate::for_system(&system)? {
+        Some(isolation) => isolation.run(&[], None)?,
+        None => Runner::new(Arc::clone(&system))?.run(&[], &mut |_, _| StepControl::Continue),
+    };
     output::write_csv(out, &run.columns, &run.data)?;
     // A run that did not reach its stop time has no objectives: its partial sums are no score.
     let objectives = ObjectiveColumns::find(&run.columns)
@@ -383,6 +401,41 @@ fn simulate(args: &SystemArgs, out: &Path) -> Result<bool> {
     Ok(run.complete)
 }
 
+/// Sets the isolation policy of `--isolate`, `--in-process` and `--run-timeout`.
+fn set_isolation(args: &SystemArgs) -> Result<()> {
+    use master::isolate::{Mode, Policy};
+    let run_timeout = match args.run_timeout {
+        None => None,
+        Some(s) if s.is_finite() && s > 0.0 => Some(std::time::Duration::from_secs_f64(s)),
+        Some(s) => {
+            return Err(Error::config(
+                "--run-timeout",
+                format!("{s}: must be a positive number of seconds"),
+            ));
+        }
+    };
+    let mode = match (args.isolate, args.in_process) {
+        (true, _) => Mode::Isolated,
+        (_, true) => Mode::InProcess,
+        _ => Mode::Auto,
+    };
+    master::isolate::set_policy(Policy {
+        mode,
+        run_timeout,
+        verbose: args.verbose,
+    });
+    Ok(())
+}
+
+/// One tuning; the failures of its runs, by kind, go into its summary as `failure_reasons`.
+fn tune_run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResult> {
+    e.take_failure_reasons();
+    let t = master::experiments::tune::run(e, cfg, common)?;
+    let summary = common.path(&format!("{}_summary.json", cfg.label));
+    master::isolate::add_failure_reasons(&summary, &e.take_failure_reasons())?;
+    Ok(t)
+}
+
 /// The evaluators of an experiment: without (0) and with (1) the f1 early stop.
 struct Evaluators(Evaluator, Evaluator);
 
@@ -394,6 +447,7 @@ fn with_pool(
     master::logcapture::set_echo(run.system.verbose);
     let config = load_system(&run.system)?;
     let system = Arc::new(System::new(config)?);
+    set_isolation(&run.system)?;
     let evaluators = Evaluators(
         Evaluator::new(Arc::clone(&system), None)?,
         Evaluator::new(system, Some(master::experiments::tune::LIMITS[0]))?,
@@ -577,7 +631,7 @@ fn tune(
         resume,
     };
     let evaluator = if nsga.no_early_stop { &e.0 } else { &e.1 };
-    let t = master::experiments::tune::run(evaluator, &cfg, common)?;
+    let t = tune_run(evaluator, &cfg, common)?;
     print_tune(&t, common);
     Ok(t)
 }
@@ -637,7 +691,7 @@ fn baseline(
         resume: false,
     };
     let evaluator = if nsga.no_early_stop { &e.0 } else { &e.1 };
-    let t = master::experiments::tune::run(evaluator, &cfg, common)?;
+    let t = tune_run(evaluator, &cfg, common)?;
     print_tune(&t, common);
     Ok((pid, t))
 }
@@ -715,7 +769,7 @@ fn paper(
         resume: false,
     };
     let evaluator = if nsga.no_early_stop { &e.0 } else { &e.1 };
-    let t_paper = master::experiments::tune::run(evaluator, &cfg, common)?;
+    let t_paper = tune_run(evaluator, &cfg, common)?;
     print_tune(&t_paper, common);
     if t_paper.cancelled {
         return Ok(false);
@@ -919,6 +973,7 @@ fn main() -> ExitCode {
             Ok(true)
         }
         Command::ExportSsp { system, out } => export_ssp(system, out),
+        Command::Worker => master::isolate::worker_main().map(|()| true),
         Command::Pack { fmu_dir: dir } => pack_all(&fmu_dir(dir)).map(|paths| {
             for p in paths {
                 println!("{}", p.display());

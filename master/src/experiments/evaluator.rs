@@ -1,12 +1,15 @@
 //! Evaluating a controller setting by one closed-loop co-simulation, from any thread: each
 //! worker thread keeps its own [`Runner`] (rust-fmi instances are not `Send`) and resets it
-//! between runs, so results do not depend on which thread ran them.
+//! between runs, so results do not depend on which thread ran them. Under the isolation policy
+//! ([`crate::isolate`]) the runs go to worker processes instead, with the same results.
 
 use std::cell::RefCell;
 use std::sync::Arc;
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::error::{Error, Result};
+use crate::isolate::{self, Isolation};
 use crate::objectives::{self, ItaeAccumulator, ObjectiveColumns, Objectives};
 use cosim::runner::{ParamHandle, ParamValue, RunResult, Runner, StepControl, System};
 
@@ -48,6 +51,41 @@ pub struct Evaluator {
     pub early_stop_f1: Option<f64>,
     /// What happened so far.
     pub counters: Counters,
+    /// Worker processes instead of this process's runners (see [`crate::isolate`]).
+    isolation: Option<Isolation>,
+    /// Failure messages not yet taken, by kind: (kind, count, first examples).
+    failures: Mutex<Vec<FailureReason>>,
+}
+
+/// Failures of one kind (the message without time, step and logged lines).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FailureReason {
+    /// What kind of failure ([`isolate::failure_kind`]).
+    pub reason: String,
+    /// How many runs failed so.
+    pub count: usize,
+    /// The first few of them: the settings' values and the whole message.
+    pub examples: Vec<(Vec<f64>, String)>,
+}
+
+/// Examples kept per failure kind.
+const FAILURE_EXAMPLES: usize = 3;
+
+/// The observer of the f1 early stop: stops once the running ITAE of the rows passes `limit`.
+pub(crate) fn early_stop_observer(
+    c: ObjectiveColumns,
+    limit: f64,
+) -> impl FnMut(usize, &[f64]) -> StepControl {
+    let mut itae = ItaeAccumulator::default();
+    move |_, row| {
+        let e: f64 = (0..3).map(|i| (row[c.q_ref[i]] - row[c.q[i]]).abs()).sum();
+        itae.push(row[0], e);
+        if itae.value > limit {
+            StepControl::Stop
+        } else {
+            StepControl::Continue
+        }
+    }
 }
 
 thread_local! {
@@ -66,10 +104,12 @@ impl Evaluator {
             )
         })?;
         Ok(Evaluator {
+            isolation: isolate::for_system(&system)?,
             system,
             columns,
             early_stop_f1,
             counters: Counters::default(),
+            failures: Mutex::new(Vec::new()),
         })
     }
 
@@ -99,34 +139,77 @@ impl Evaluator {
         })
     }
 
+    /// Whether runs go to worker processes.
+    pub fn is_isolated(&self) -> bool {
+        self.isolation.is_some()
+    }
+
+    /// Takes the failures recorded since the last call, by kind.
+    pub fn take_failure_reasons(&self) -> Vec<FailureReason> {
+        self.failures
+            .lock()
+            .map(|mut f| std::mem::take(&mut *f))
+            .unwrap_or_default()
+    }
+
+    fn record_failure(&self, settings: &[(ParamHandle, ParamValue)], message: &str) {
+        let values = settings
+            .iter()
+            .map(|(_, v)| match *v {
+                ParamValue::Real(x) => x,
+                ParamValue::Integer(i) => f64::from(i),
+                ParamValue::Boolean(b) => f64::from(u8::from(b)),
+            })
+            .collect();
+        let kind = isolate::failure_kind(message);
+        if let Ok(mut list) = self.failures.lock() {
+            let at = match list.iter().position(|r| r.reason == kind) {
+                Some(i) => i,
+                None => {
+                    list.push(FailureReason {
+                        reason: kind,
+                        count: 0,
+                        examples: Vec::new(),
+                    });
+                    list.len() - 1
+                }
+            };
+            let r = &mut list[at];
+            r.count += 1;
+            if r.examples.len() < FAILURE_EXAMPLES {
+                r.examples.push((values, message.to_string()));
+            }
+        }
+    }
+
+    /// One run of `settings`, in process or in a worker, with the early stop at `limit`.
+    fn run(&self, settings: &[(ParamHandle, ParamValue)], limit: Option<f64>) -> Result<RunResult> {
+        if let Some(isolation) = &self.isolation {
+            return isolation.run(settings, limit);
+        }
+        let c = self.columns;
+        self.with_runner(|r| match limit {
+            Some(limit) => r.run(settings, &mut early_stop_observer(c, limit)),
+            None => r.run(settings, &mut |_, _| StepControl::Continue),
+        })
+    }
+
     /// The full recorded run of `settings` (no early stop).
     pub fn simulate(&self, settings: &[(ParamHandle, ParamValue)]) -> Result<RunResult> {
-        self.with_runner(|r| r.run(settings, &mut |_, _| StepControl::Continue))
+        self.run(settings, None)
     }
 
     /// Evaluates `settings`: objectives of the run, early stop when the ITAE limit is passed.
     pub fn evaluate(&self, settings: &[(ParamHandle, ParamValue)]) -> Outcome {
         let c = self.columns;
-        let limit = self.early_stop_f1;
         let total_rows = self.system.config().n_steps() + 1;
-        let run = self.with_runner(|r| {
-            let mut itae = ItaeAccumulator::default();
-            r.run(settings, &mut |_, row| {
-                if let Some(limit) = limit {
-                    let e: f64 = (0..3).map(|i| (row[c.q_ref[i]] - row[c.q[i]]).abs()).sum();
-                    itae.push(row[0], e);
-                    if itae.value > limit {
-                        return StepControl::Stop;
-                    }
-                }
-                StepControl::Continue
-            })
-        });
+        let run = self.run(settings, self.early_stop_f1);
         self.counters.evaluations.fetch_add(1, Ordering::Relaxed);
         let run = match run {
             Ok(run) => run,
             Err(e) => {
                 self.counters.failures.fetch_add(1, Ordering::Relaxed);
+                self.record_failure(settings, &e.to_string());
                 return Outcome {
                     objectives: Objectives {
                         f1: f64::INFINITY,
@@ -150,8 +233,9 @@ impl Evaluator {
         if run.stopped_by_observer {
             self.counters.early_stops.fetch_add(1, Ordering::Relaxed);
         }
-        if run.error.is_some() {
+        if let Some(e) = &run.error {
             self.counters.failures.fetch_add(1, Ordering::Relaxed);
+            self.record_failure(settings, &e.to_string());
         }
         Outcome {
             objectives,

@@ -1,0 +1,261 @@
+//! Faulty FMUs: the test-only `faulty` FMU (fmu-faulty) inserted between controller.tau_1 and
+//! plant.tau_1 of the paper's loop fails, hangs or crashes at a chosen step; `master simulate`
+//! reports what happened and fails, and an isolated `master tune` survives crashing candidates.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Output;
+use std::sync::OnceLock;
+
+use common::{fmu_dir, scratch};
+
+/// The faulty FMU, built and packed once into a scratch folder (never into the FMU directory).
+fn faulty_fmu() -> PathBuf {
+    static FMU: OnceLock<PathBuf> = OnceLock::new();
+    FMU.get_or_init(|| {
+        let dir = scratch("faulty-fmu");
+        fmu_pack::build_and_pack_one("faulty", "fmu-faulty", &dir).expect("packing faulty.fmu")
+    })
+    .clone()
+}
+
+/// The paper's loop with `faulty` (these parameters) passing controller.tau_1 to plant.tau_1.
+fn faulty_system(dir: &Path, parameters: &str) -> PathBuf {
+    let fmus = fmu_dir();
+    let mut text = master::paper_system::PAPER_SYSTEM.to_string();
+    for id in ["it2flc_controller", "delta_robot", "delta_trajectory"] {
+        let from = format!("path = \"{id}.fmu\"");
+        let to = format!(
+            "path = {:?}",
+            fmus.join(format!("{id}.fmu")).display().to_string()
+        );
+        assert!(text.contains(&from));
+        text = text.replace(&from, &to);
+    }
+    let plant = "[[fmu]]\nname = \"plant\"";
+    let block = format!(
+        "[[fmu]]\nname = \"faulty\"\npath = {:?}\n[fmu.parameters]\n{parameters}\n\n{plant}",
+        faulty_fmu().display().to_string()
+    );
+    assert!(text.contains(plant));
+    text = text.replacen(plant, &block, 1);
+    let tau = "from = \"controller.tau_1\"\nto = \"plant.tau_1\"";
+    assert!(text.contains(tau));
+    text = text.replace(
+        tau,
+        "from = \"controller.tau_1\"\nto = \"faulty.u\"\n\n[[connection]]\nfrom = \"faulty.y\"\nto = \"plant.tau_1\"",
+    );
+    let path = dir.join("system.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn master(args: &[&str], out: &Path) -> Output {
+    common::master_command(args, out).output().unwrap()
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// No temporary file is left in `dir`, and the JSON summary (if any) is whole.
+fn no_half_written_files(dir: &Path) {
+    for e in std::fs::read_dir(dir).unwrap() {
+        let name = e.unwrap().file_name().to_string_lossy().to_string();
+        assert!(!name.contains(".tmp"), "left over: {name}");
+        if name.ends_with(".json") {
+            let t = std::fs::read_to_string(dir.join(&name)).unwrap();
+            serde_json::from_str::<serde_json::Value>(&t).unwrap();
+        }
+    }
+}
+
+/// `master simulate` of the faulty loop: fails, and its output contains every `expect`.
+fn simulate_fault(name: &str, parameters: &str, extra: &[&str], expect: &[&str]) {
+    let dir = scratch(&format!("faulty-simulate-{name}"));
+    let system = faulty_system(&dir, parameters);
+    let csv = dir.join("run.csv");
+    let mut args = vec!["simulate", "--system", system.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let o = master(&args, &csv);
+    let all = text(&o);
+    assert!(!o.status.success(), "{name}: {all}");
+    for e in expect {
+        assert!(all.contains(e), "{name}: no {e:?} in:\n{all}");
+    }
+    no_half_written_files(&dir);
+    if let Ok(summary) = std::fs::read_to_string(dir.join("run.csv.json")) {
+        let v: serde_json::Value = serde_json::from_str(&summary).unwrap();
+        assert_eq!(v["complete"], false, "{name}");
+        assert!(v["error"].is_string(), "{name}");
+    }
+}
+
+#[test]
+fn error_fault_names_the_fmu_the_call_and_the_step() {
+    simulate_fault(
+        "error",
+        "fault = 1\nfault_step = 1000",
+        &[],
+        &[
+            "FMU \"faulty\": fmi2DoStep returned fmi2Error at t = 1",
+            "injected fault at step 1000",
+        ],
+    );
+}
+
+#[test]
+fn discard_fault_names_the_fmu_the_call_and_the_step() {
+    simulate_fault(
+        "discard",
+        "fault = 2\nfault_step = 1000",
+        &[],
+        &[
+            // The layer logs a discard's reason only with logStatusDiscard on.
+            "FMU \"faulty\": fmi2DoStep returned fmi2Discard at t = 1",
+        ],
+    );
+}
+
+#[test]
+fn nan_output_is_refused_by_the_layer_and_reported_by_get_real() {
+    simulate_fault(
+        "nan",
+        "fault = 3\nfault_step = 1000",
+        &[],
+        &["FMU \"faulty\": fmi2GetReal returned fmi2Error", "\"y\""],
+    );
+}
+
+#[test]
+fn hang_is_killed_at_the_run_timeout() {
+    let start = std::time::Instant::now();
+    simulate_fault(
+        "sleep",
+        "fault = 4\nfault_step = 10\nsleep_seconds = 60.0",
+        &["--run-timeout", "3"],
+        &["no result within the run timeout of 3 s"],
+    );
+    assert!(start.elapsed().as_secs_f64() < 30.0);
+}
+
+#[test]
+fn abort_is_reported_with_the_signal_and_the_step() {
+    simulate_fault(
+        "abort",
+        "fault = 5\nfault_step = 1000",
+        &[],
+        &[
+            "killed by signal 6 (SIGABRT) in communication step 1000",
+            "FMUs not built by this project: faulty",
+        ],
+    );
+}
+
+#[test]
+fn segfault_is_reported_with_the_signal_and_the_step() {
+    simulate_fault(
+        "segfault",
+        "fault = 6\nfault_step = 1000",
+        &[],
+        &[
+            "killed by signal 11 (SIGSEGV) in communication step 1000",
+            "FMUs not built by this project: faulty",
+        ],
+    );
+}
+
+#[test]
+fn isolated_and_in_process_simulate_give_identical_csvs() {
+    let dir = scratch("faulty-identical");
+    let runs = [
+        ("in.csv", vec!["simulate"]),
+        ("iso.csv", vec!["simulate", "--isolate"]),
+    ];
+    for (file, args) in &runs {
+        let o = master(args, &dir.join(file));
+        assert!(o.status.success(), "{}", text(&o));
+    }
+    let a = std::fs::read(dir.join("in.csv")).unwrap();
+    let b = std::fs::read(dir.join("iso.csv")).unwrap();
+    assert!(a == b, "the CSVs differ");
+    // The clean pass-through changes nothing either (isolated by default: not ours).
+    let system = faulty_system(&dir, "fault = 0");
+    let o = master(
+        &["simulate", "--system", system.to_str().unwrap()],
+        &dir.join("pass.csv"),
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    let c = std::fs::read(dir.join("pass.csv")).unwrap();
+    assert!(a == c, "the pass-through changes the run");
+}
+
+/// A small isolated tuning of the faulty loop; returns its summary.
+fn tune(name: &str, parameters: &str, mode: &str) -> serde_json::Value {
+    let dir = scratch(&format!("faulty-tune-{name}"));
+    let system = faulty_system(&dir, parameters);
+    let out = dir.join("out");
+    let o = master(
+        &[
+            "tune",
+            "--system",
+            system.to_str().unwrap(),
+            mode,
+            "--pop",
+            "8",
+            "--gen",
+            "2",
+            "--alpha",
+            "0.5",
+            "--ku",
+            "44",
+            "--threads",
+            "2",
+            "--quiet",
+        ],
+        &out,
+    );
+    assert!(o.status.success(), "{name}: {}", text(&o));
+    let s = std::fs::read_to_string(out.join("it2_summary.json")).unwrap();
+    serde_json::from_str(&s).unwrap()
+}
+
+/// From step 10 on, the faulty FMU fires when |tau_1| reaches 6.8 N m: 3 of the 16 candidates
+/// of this tuning (the most aggressive gains) do, the others never.
+const THRESHOLD: &str = "threshold = 6.8\nfault_step = 10";
+
+#[test]
+fn isolated_tuning_survives_crashing_candidates() {
+    let crashing = tune("segfault", &format!("fault = 6\n{THRESHOLD}"), "--isolate");
+    // The same candidates fail cleanly (fmi2Error at the same step) in process.
+    let failing = tune("error", &format!("fault = 1\n{THRESHOLD}"), "--in-process");
+    let reasons = crashing["failure_reasons"].as_array().unwrap();
+    let crashed: u64 = reasons
+        .iter()
+        .filter(|r| r["reason"].as_str().unwrap().contains("SIGSEGV"))
+        .map(|r| r["count"].as_u64().unwrap())
+        .sum();
+    let evaluations = crashing["evaluations"].as_u64().unwrap();
+    assert!(
+        crashed > 0 && crashed < evaluations,
+        "{crashed} of {evaluations} crashed: {reasons:?}"
+    );
+    let example = reasons[0]["examples"][0][1].as_str().unwrap();
+    assert!(example.contains("in communication step"), "{example}");
+    let failed: u64 = failing["failure_reasons"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["count"].as_u64().unwrap())
+        .sum();
+    assert_eq!(crashed, failed);
+    assert_eq!(crashing["failures"], failing["failures"]);
+    assert_eq!(crashing["pareto"], failing["pareto"]);
+    assert_eq!(crashing["hypervolume"], failing["hypervolume"]);
+    assert!(!crashing["pareto"].as_array().unwrap().is_empty());
+}
