@@ -11,6 +11,7 @@ use master::experiments::Common;
 use master::experiments::Evaluator;
 use master::experiments::baseline::{PidConfig, PidResult};
 use master::experiments::robustness::{self, RobustnessResult};
+use master::experiments::scenarios::{Aggregate, ScenarioSet};
 use master::experiments::sweep::{KuRule, SweepConfig, SweepResult};
 use master::experiments::tune::{TuneConfig, TuneResult};
 use master::objectives::{self, ObjectiveColumns};
@@ -95,6 +96,49 @@ struct NsgaArgs {
     no_early_stop: bool,
 }
 
+/// Robust tuning: the scenarios each candidate runs and how their objectives combine.
+#[derive(Args, Clone)]
+struct RobustArgs {
+    /// Run each candidate in the scenarios of this TOML file (e.g.
+    /// master/scenarios/robustness.toml) and tune on their aggregated f1, f2 (files
+    /// it2_robust_*); see docs/scale-out.md.
+    #[arg(long, value_name = "FILE")]
+    scenarios: Option<PathBuf>,
+    /// How the scenarios' f1, f2 combine.
+    #[arg(long, value_enum, default_value = "mean")]
+    aggregate: Aggregate,
+}
+
+/// The problem `evaluate` and `ask` score candidates of (as `tune` takes it).
+#[derive(Args, Clone)]
+struct ProblemArgs {
+    /// Blurring degree (default: the paper's 0.5).
+    #[arg(long)]
+    alpha: Option<f64>,
+    /// Output scaling factor (default: the paper's 44 at alpha 0.5).
+    #[arg(long)]
+    ku: Option<f64>,
+    /// Simulate every candidate to the end (no f1 early stop).
+    #[arg(long)]
+    no_early_stop: bool,
+    #[command(flatten)]
+    robust: RobustArgs,
+}
+
+/// The NSGA-II settings of `ask` (as `tune` takes them).
+#[derive(Args, Clone)]
+struct NsgaTellArgs {
+    /// NSGA-II population (paper: 200).
+    #[arg(long, default_value_t = 200)]
+    pop: usize,
+    /// NSGA-II generations (paper: 200).
+    #[arg(long = "gen", default_value_t = 200)]
+    generations: usize,
+    /// Random seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Step 1 of the paper: blurring degree alpha from 0 to 1 (Ki = 0, Ka = Kp = Kd = 1) and
@@ -130,6 +174,62 @@ enum Command {
         /// Continue an interrupted run from its checkpoint in --out (same settings).
         #[arg(long)]
         resume: bool,
+        #[command(flatten)]
+        robust: RobustArgs,
+    },
+    /// Score the gain vectors of a candidates file (header Kp,Kd,Ki,Ka) as `tune` does and write
+    /// them with f1, f2, violation, status (ok / stopped_early / failed) and the FMU's message;
+    /// `--slice I/N` scores the I-th of N contiguous parts (0-based). See docs/scale-out.md.
+    Evaluate {
+        #[command(flatten)]
+        system: SystemArgs,
+        /// The candidates (CSV, header Kp,Kd,Ki,Ka).
+        #[arg(long, value_name = "FILE")]
+        candidates: PathBuf,
+        /// The results file to write (CSV).
+        #[arg(long, value_name = "FILE")]
+        out: PathBuf,
+        /// Only part I of N contiguous parts (I in 0..N: a Slurm array or indexed-job index).
+        #[arg(long, value_name = "I/N")]
+        slice: Option<master::experiments::batch::Slice>,
+        #[command(flatten)]
+        problem: ProblemArgs,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Ask/tell step 2: create or continue the state in --state and write the next
+    /// generation's candidates (DIR/candidates.csv); after the last generation write the final
+    /// front as `tune` does. Same options as `tune`; see docs/scale-out.md.
+    Ask {
+        #[command(flatten)]
+        system: SystemArgs,
+        /// The state folder (also where the final front goes).
+        #[arg(long, value_name = "DIR")]
+        state: PathBuf,
+        #[command(flatten)]
+        nsga: NsgaTellArgs,
+        #[command(flatten)]
+        problem: ProblemArgs,
+        /// Worker threads for the front's full runs at the end (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress bars.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Ask/tell step 2: merge the results of `evaluate` (every candidate of the generation
+    /// exactly once) into the state in --state and advance one generation.
+    Tell {
+        /// The state folder.
+        #[arg(long, value_name = "DIR")]
+        state: PathBuf,
+        /// Results files of `master evaluate`.
+        #[arg(required = true, value_name = "RESULTS")]
+        results: Vec<PathBuf>,
     },
     /// Baselines: the PSO-tuned PID on f1 and the type-1 FLC (alpha = 0) tuned by NSGA-II.
     Baseline {
@@ -596,9 +696,40 @@ fn tune(
     resume: bool,
     common: &Common,
 ) -> Result<TuneResult> {
+    tune_with(e, nsga, alpha, ku, resume, None, common)
+}
+
+/// The scenario set of `--scenarios`/`--aggregate`, if given.
+fn scenario_set(r: &RobustArgs) -> Result<Option<ScenarioSet>> {
+    r.scenarios
+        .as_deref()
+        .map(|path| {
+            Ok(ScenarioSet {
+                scenarios: master::experiments::scenarios::load(path)?,
+                aggregate: r.aggregate,
+            })
+        })
+        .transpose()
+}
+
+/// `tune`, robust over `scenarios` when given (label `it2_robust`).
+fn tune_with(
+    e: &Evaluators,
+    nsga: &NsgaArgs,
+    alpha: Option<f64>,
+    ku: Option<f64>,
+    resume: bool,
+    scenarios: Option<&ScenarioSet>,
+    common: &Common,
+) -> Result<TuneResult> {
+    let label = if scenarios.is_some() {
+        "it2_robust"
+    } else {
+        "it2"
+    };
     // A resumed run takes alpha and Ku from the interrupted one (and checks the rest).
     let previous = resume
-        .then(|| master::experiments::tune::saved_identity(common, "it2"))
+        .then(|| master::experiments::tune::saved_identity(common, label))
         .flatten();
     let saved = saved_sweep(common);
     let alpha = alpha
@@ -622,7 +753,7 @@ fn tune(
         }
     };
     let cfg = TuneConfig {
-        label: "it2".into(),
+        label: label.into(),
         alpha,
         ku,
         pop: nsga.pop,
@@ -631,9 +762,138 @@ fn tune(
         resume,
     };
     let evaluator = if nsga.no_early_stop { &e.0 } else { &e.1 };
-    let t = tune_run(evaluator, &cfg, common)?;
+    let t = match scenarios {
+        None => tune_run(evaluator, &cfg, common)?,
+        Some(set) => {
+            master::experiments::tune::run_robust(&e.0, set, evaluator.early_stop_f1, &cfg, common)?
+        }
+    };
     print_tune(&t, common);
     Ok(t)
+}
+
+/// alpha and Ku of `evaluate` and `ask`: as given, else the paper's 0.5 and 44.
+fn alpha_ku(p: &ProblemArgs) -> Result<(f64, f64)> {
+    let alpha = p.alpha.unwrap_or(master::experiments::sweep::PAPER_ALPHA);
+    let ku = match p.ku {
+        Some(k) => k,
+        None if alpha == master::experiments::sweep::PAPER_ALPHA => {
+            master::experiments::sweep::PAPER_KU
+        }
+        None => {
+            return Err(Error::config(
+                "--ku",
+                format!("no Ku for alpha = {alpha}: give --ku"),
+            ));
+        }
+    };
+    Ok((alpha, ku))
+}
+
+/// The folder of a file argument (for `with_pool`).
+fn folder_of(path: &Path) -> PathBuf {
+    path.parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+}
+
+/// `master evaluate`.
+fn evaluate(
+    e: &Evaluators,
+    candidates: &Path,
+    out: &Path,
+    slice: Option<master::experiments::batch::Slice>,
+    p: &ProblemArgs,
+    common: &Common,
+) -> Result<bool> {
+    use master::experiments::batch;
+    use master::experiments::tune::{Fitness, Status};
+    let (alpha, ku) = alpha_ku(p)?;
+    let set = scenario_set(&p.robust)?;
+    let xs = batch::read_candidates(candidates)?;
+    let slice = slice.unwrap_or(batch::Slice::WHOLE);
+    let evaluator = if p.no_early_stop { &e.0 } else { &e.1 };
+    let owned;
+    let fitness = match &set {
+        None => Fitness::nominal(evaluator, alpha, ku)?,
+        Some(set) => {
+            owned = master::experiments::scenarios::evaluators(
+                e.0.system().config(),
+                set,
+                evaluator.early_stop_f1,
+            )?;
+            Fitness::robust(&owned, set, alpha, ku)?
+        }
+    };
+    let start = std::time::Instant::now();
+    let rows = batch::evaluate(&fitness, &xs, slice, common)?;
+    batch::write_results(out, &rows)?;
+    let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+    println!(
+        "evaluate: slice {slice}, rows {:?} of {}: {} candidates x {} closed loops in {:.2} s \
+         ({} ok, {} stopped early, {} failed); wrote {}",
+        slice.rows(xs.len()),
+        xs.len(),
+        rows.len(),
+        fitness.runs(),
+        start.elapsed().as_secs_f64(),
+        count(Status::Ok),
+        count(Status::StoppedEarly),
+        count(Status::Failed),
+        out.display()
+    );
+    Ok(true)
+}
+
+/// `master ask`.
+fn ask(e: &Evaluators, nsga: &NsgaTellArgs, p: &ProblemArgs, common: &Common) -> Result<bool> {
+    use master::experiments::asktell::{self, Asked};
+    let (alpha, ku) = alpha_ku(p)?;
+    let set = scenario_set(&p.robust)?;
+    let cfg = TuneConfig {
+        label: if set.is_some() { "it2_robust" } else { "it2" }.into(),
+        alpha,
+        ku,
+        pop: nsga.pop,
+        generations: nsga.generations,
+        seed: nsga.seed,
+        resume: false,
+    };
+    let evaluator = if p.no_early_stop { &e.0 } else { &e.1 };
+    // The front's full runs afterwards on the evaluator `tune` uses for them.
+    let post = if set.is_some() { &e.0 } else { evaluator };
+    match asktell::ask(post, &cfg, evaluator.early_stop_f1, set.as_ref(), common)? {
+        Asked::Candidates {
+            generation,
+            count,
+            path,
+        } => println!(
+            "ask: generation {generation} of {}: {count} candidates in {}",
+            nsga.generations,
+            path.display()
+        ),
+        Asked::Finished(t) => {
+            println!(
+                "ask: finished ({} generations); the final front is written as `tune` writes it",
+                nsga.generations
+            );
+            print_tune(&t, common);
+        }
+    }
+    Ok(true)
+}
+
+/// `master tell`.
+fn tell(state: &Path, results: &[PathBuf]) -> Result<bool> {
+    let generation = master::experiments::asktell::tell(state, results)?;
+    let s = master::experiments::asktell::load(state)?;
+    println!(
+        "tell: generation {generation} of {} done ({} evaluations); next: master ask --state {}",
+        s.generations,
+        s.checkpoint.state.evaluations,
+        state.display()
+    );
+    Ok(true)
 }
 
 fn baseline(
@@ -940,9 +1200,47 @@ fn main() -> ExitCode {
             alpha,
             ku,
             resume,
+            robust,
         } => with_pool(run, |e, c| {
-            tune(e, nsga, *alpha, *ku, *resume, c).map(|t| !t.cancelled)
+            let set = scenario_set(robust)?;
+            tune_with(e, nsga, *alpha, *ku, *resume, set.as_ref(), c).map(|t| !t.cancelled)
         }),
+        Command::Evaluate {
+            system,
+            candidates,
+            out,
+            slice,
+            problem,
+            threads,
+            quiet,
+        } => {
+            let run = RunArgs {
+                system: system.clone(),
+                out: folder_of(out),
+                threads: *threads,
+                quiet: *quiet,
+            };
+            with_pool(&run, |e, c| {
+                evaluate(e, candidates, out, *slice, problem, c)
+            })
+        }
+        Command::Ask {
+            system,
+            state,
+            nsga,
+            problem,
+            threads,
+            quiet,
+        } => {
+            let run = RunArgs {
+                system: system.clone(),
+                out: state.clone(),
+                threads: *threads,
+                quiet: *quiet,
+            };
+            with_pool(&run, |e, c| ask(e, nsga, problem, c))
+        }
+        Command::Tell { state, results } => tell(state, results),
         Command::Baseline {
             run,
             nsga,
