@@ -89,3 +89,13 @@ macro_rules! __fmi2_export_shims {
         }
     };
 }
+
+/// Test support for fault-injection FMUs (`fmu-faulty`), never called by a real model: ends
+/// the process with a segmentation fault, as a faulty third-party FMU would. Never returns.
+pub fn crash_with_segfault_for_tests() -> ! {
+    let address = std::ptr::null_mut::<u8>().wrapping_add(16);
+    // SAFETY: none, on purpose: this is the deliberate crash. The first page is never mapped
+    // on Linux (vm.mmap_min_addr), so the volatile write faults and the process dies by SIGSEGV.
+    unsafe { address.write_volatile(1) };
+    std::process::abort()
+}
