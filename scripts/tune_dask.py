@@ -122,7 +122,8 @@ def main() -> int:
         ask_args += ["--fmu-dir", a.fmu_dir]
         eval_args += ["--fmu-dir", a.fmu_dir]
     scenarios_text = pathlib.Path(scenarios).read_text() if scenarios else None
-    n_scenarios = scenarios_text.count("[[scenario]]") if scenarios_text else 1
+    n_scenarios = (sum(1 for line in scenarios_text.splitlines() if line.strip().startswith("[[scenario]]"))
+                   if scenarios_text else 1)
 
     from dask.distributed import Client, LocalCluster
 

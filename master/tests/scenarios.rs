@@ -111,3 +111,69 @@ fn bad_scenario_files_are_refused_by_name() {
         assert!(e.contains(needle) && e.contains("s.toml"), "{e}");
     }
 }
+
+#[test]
+fn a_robust_tune_writes_its_files_and_shows_in_the_report() {
+    let dir = common::scratch("scenarios-robust-tune");
+    let file = dir.join("two.toml");
+    std::fs::write(
+        &file,
+        "[[scenario]]\nid = \"nominal\"\nname = \"nominal\"\n\n[[scenario]]\nid = \"payload-2kg\"\n\
+         name = \"payload 2 kg\"\nset = [\"plant.m_payload=2.0\"]\n",
+    )
+    .unwrap();
+    let out = common::master_command(
+        &[
+            "tune",
+            "--pop",
+            "8",
+            "--gen",
+            "2",
+            "--alpha",
+            "0.5",
+            "--ku",
+            "44",
+            "--scenarios",
+            file.to_str().unwrap(),
+            "--quiet",
+        ],
+        &dir,
+    )
+    .output()
+    .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: master::experiments::tune::TuneResult = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("it2_robust_summary.json")).unwrap(),
+    )
+    .unwrap();
+    let set = summary.scenarios.as_ref().unwrap();
+    assert_eq!(set.scenarios.len(), 2);
+    assert_eq!(set.aggregate, scenarios::Aggregate::Mean);
+    assert!(!dir.join("it2_pareto.csv").exists());
+    let common = master::experiments::Common {
+        out_dir: dir.clone(),
+        progress: false,
+        cancel: Default::default(),
+    };
+    master::experiments::report::write(
+        &common,
+        &master::experiments::report::ReportInputs {
+            sweep: None,
+            it2: None,
+            it2_paper: None,
+            type1: None,
+            pid: None,
+            robustness: None,
+            wall_seconds: 0.0,
+        },
+    )
+    .unwrap();
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(md.contains("## Robust tuning"), "{md}");
+    assert!(md.contains("nominal, payload-2kg"), "{md}");
+    assert!(dir.join("it2_robust_vs_nominal.svg").is_file());
+}

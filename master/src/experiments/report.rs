@@ -438,5 +438,97 @@ pub fn write(common: &Common, r: &ReportInputs) -> Result<()> {
     if let Some(rob) = r.robustness {
         s.push_str(&super::robustness::report_section(rob, ""));
     }
+    if let Some(robust) = saved_robust(common) {
+        s.push_str(&robust_section(common, &robust, r.it2)?);
+    }
     output::write_atomic(&common.path("report.md"), s.as_bytes())
+}
+
+/// The robust tuning of the output folder (`master tune --scenarios`), if it has been run.
+fn saved_robust(common: &Common) -> Option<TuneResult> {
+    let text = std::fs::read_to_string(common.path("it2_robust_summary.json")).ok()?;
+    serde_json::from_str::<TuneResult>(&text)
+        .ok()
+        .filter(|t| t.scenarios.is_some() && !t.pareto.is_empty())
+}
+
+/// The robust front beside the nominal one (docs/scale-out.md): its min f1, min f2 and usable
+/// compromise, and both fronts in one figure (`it2_robust_vs_nominal.svg`).
+fn robust_section(
+    common: &Common,
+    robust: &TuneResult,
+    nominal: Option<&TuneResult>,
+) -> Result<String> {
+    let mut s = String::new();
+    let set = robust.scenarios.as_ref();
+    let ids: Vec<&str> = set
+        .map(|x| x.scenarios.iter().map(|c| c.id.as_str()).collect())
+        .unwrap_or_default();
+    let how = match set.map(|x| x.aggregate) {
+        Some(super::scenarios::Aggregate::Max) => "largest",
+        _ => "mean",
+    };
+    let _ = writeln!(
+        s,
+        "## Robust tuning: NSGA-II on the {how} f1, f2 over {} scenarios
+
+Each candidate ran every          scenario ({}); f1 and f2 are the {how} over them (`it2_robust_*`, docs/scale-out.md). {} Pareto          points ({} usable, by their largest joint error on the nominal plant) from {} candidates,          alpha = {}, Ku = {:.4}.\n",
+        ids.len(),
+        ids.join(", "),
+        robust.pareto.len(),
+        robust.usable,
+        robust.evaluations,
+        robust.config.alpha,
+        robust.config.ku
+    );
+    let _ = writeln!(
+        s,
+        "| front | point | Kp | Kd | Ki | Ka | f1 (rad s^2) | f2 (N m) |\n|---|---|---|---|---|---|---|---|"
+    );
+    let mut row = |front: &str, t: &TuneResult| {
+        for (what, p) in [
+            ("min f1", t.min_f1),
+            ("min f2", t.min_f2),
+            ("usable compromise", t.compromise),
+        ] {
+            if let Some(p) = p {
+                let _ = writeln!(
+                    s,
+                    "| {front} | {what} | {:.4} | {:.4} | {:.4} | {:.4} | {:.4} | {:.4} |",
+                    p.kp, p.kd, p.ki, p.ka, p.f1, p.f2
+                );
+            }
+        }
+    };
+    if let Some(t) = nominal {
+        row("nominal", t);
+    }
+    row(&format!("robust ({how})"), robust);
+    s.push('\n');
+    let mut plot = Plot {
+        title: "Pareto fronts: nominal tuning and robust tuning over the scenarios".into(),
+        x_label: "f1 = ITAE (rad s^2)".into(),
+        y_label: "f2 = mean |tau| (N m)".into(),
+        ..Default::default()
+    };
+    for (name, t) in [("nominal", nominal), ("robust", Some(robust))] {
+        if let Some(t) = t {
+            plot.series.push(Series::points(
+                format!("{name} ({} points)", t.pareto.len()),
+                t.pareto.iter().map(|p| p.f1).collect(),
+                t.pareto.iter().map(|p| p.f2).collect(),
+            ));
+        }
+    }
+    output::write_atomic(
+        &common.path("it2_robust_vs_nominal.svg"),
+        plot.to_svg().as_bytes(),
+    )?;
+    let _ = writeln!(
+        s,
+        "![nominal and robust Pareto fronts](it2_robust_vs_nominal.svg)\n\nThe robust front's f1, f2 are \
+         scenario aggregates, so they sit above the nominal front; what it buys is shown by running its \
+         points in the robustness study.\n"
+    );
+    Ok(s)
 }
