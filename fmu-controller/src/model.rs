@@ -51,7 +51,7 @@ impl Controller {
         change(&mut state.params);
         // Validation names the offending variable; nothing changes on error.
         let core =
-            SampledController::try_from(state).map_err(|e| ModelError::error(e.to_string()))?;
+            SampledController::try_from(state).map_err(|e| crate::params::param_error(&e))?;
         self.core = core;
         Ok(())
     }

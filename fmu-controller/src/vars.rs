@@ -4,6 +4,7 @@
 use fmi2_export::{Causality, VarSpec, variables};
 
 use crate::model::Controller;
+use crate::params::{mode_code, mode_from_code, type_reducer_code, type_reducer_from_code};
 
 const IN: Causality = Causality::Input;
 const OUT: Causality = Causality::Output;
@@ -93,7 +94,7 @@ variables! {
         U3 => output("U_3", "1", "fuzzy core output of joint 3 (Eq. 15), 0 in PID mode")
             => (get |m| m.output(5)),
         Mode => VarSpec::integer("mode", PAR).start_int(0).description("0: PID-type IT2 fuzzy controller, 1: plain PID")
-            => (get |m| Ok(m.params().mode), set |m, x| m.with_params(|p| p.mode = x)),
+            => (get |m| Ok(mode_code(m.params().mode)), set |m, x| { let mode = mode_from_code(x)?; m.with_params(|p| p.mode = mode) }),
         Alpha => fixed("alpha", 0.5, "1", "blurring degree of the input sets, in [0, 1] (0: type-1)")
             => (get |m| Ok(m.params().alpha), set |m, x| m.with_params(|p| p.alpha = x)),
         Ku => gain("Ku", 44.0, "N.m", "output scaling factor")
@@ -115,7 +116,7 @@ variables! {
         C4 => fixed("c_4", 1.0, "1", "centre of output set Y4")
             => (get |m| Ok(m.params().centres[3]), set |m, x| m.with_params(|p| p.centres[3] = x)),
         TypeReducer => VarSpec::integer("type_reducer", PAR).start_int(0).description("type reducer: 0 Karnik-Mendel, 1 enhanced KM, 2 EIASC, 3 Nie-Tan")
-            => (get |m| Ok(m.params().type_reducer), set |m, x| m.with_params(|p| p.type_reducer = x)),
+            => (get |m| Ok(type_reducer_code(m.params().type_reducer)), set |m, x| { let reducer = type_reducer_from_code(x)?; m.with_params(|p| p.type_reducer = reducer) }),
         TauMax => gain("tau_max", 100.0, "N.m", "torque limit, |tau| <= tau_max")
             => (get |m| Ok(m.params().tau_max), set |m, x| m.with_params(|p| p.tau_max = x)),
         PidKp => gain("pid_Kp", 2000.0, "N.m/rad", "PID mode: proportional gain")

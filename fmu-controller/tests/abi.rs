@@ -4,6 +4,7 @@ use fmi2_export::testing::InProcess;
 use fmi2_export::types::Fmi2Status;
 use it2_fuzzy::controller::{ControllerInputs, ControllerParams, SampledController};
 use it2flc_controller::Controller;
+use it2flc_controller::params::{mode_from_code, type_reducer_from_code};
 use it2flc_controller::vars::Vr;
 
 fn vrs(v: &[Vr]) -> Vec<u32> {
@@ -74,8 +75,8 @@ fn run_both(params: &[(Vr, f64)], ints: &[(Vr, i32)], steps: usize) {
     for &(v, x) in ints {
         assert_eq!(fmu.set_integer(&[v as u32], &[x]), Fmi2Status::Ok);
         match v {
-            Vr::Mode => p.mode = x,
-            Vr::TypeReducer => p.type_reducer = x,
+            Vr::Mode => p.mode = mode_from_code(x).unwrap(),
+            Vr::TypeReducer => p.type_reducer = type_reducer_from_code(x).unwrap(),
             _ => unreachable!(),
         }
     }

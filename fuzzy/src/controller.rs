@@ -23,81 +23,53 @@ use crate::rules::TNorm;
 use crate::sets::DEFAULT_CENTRES;
 
 /// Controller mode (parameter `mode` of docs/model.md 4.1).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum ControllerMode {
-    /// 0: PID-type IT2 fuzzy controller.
+    /// PID-type IT2 fuzzy controller (the default).
+    #[default]
     FuzzyPid,
-    /// 1: plain per-joint PID.
+    /// Plain per-joint PID.
     Pid,
 }
 
-impl ControllerMode {
-    /// Integer code (docs/model.md 4.1).
-    #[must_use]
-    pub const fn code(self) -> i32 {
-        match self {
-            Self::FuzzyPid => 0,
-            Self::Pid => 1,
-        }
-    }
-
-    /// Mode with code `code` (docs/model.md 4.1).
-    #[must_use]
-    pub const fn from_code(code: i32) -> Option<Self> {
-        match code {
-            0 => Some(Self::FuzzyPid),
-            1 => Some(Self::Pid),
-            _ => None,
-        }
-    }
-}
-
-/// Integer code of [`ControllerMode::FuzzyPid`].
-pub const MODE_FUZZY_PID: i32 = 0;
-/// Integer code of [`ControllerMode::Pid`].
-pub const MODE_PID: i32 = 1;
-
-/// The controller FMU's parameters, field by field as the FMU variables of docs/model.md 4.1
-/// (`mode`, `alpha`, `Ku`, `Kp`, `Kd`, `Ki`, `Ka`, `c_1..c_4`, `type_reducer`, `tau_max`, `pid_Kp`,
-/// `pid_Ki`, `pid_Kd`). `mode` and `type_reducer` keep the raw FMU Integer codes;
-/// [`Self::validate`] rejects unknown codes.
+/// The controller's parameters (docs/model.md 4.1 lists them with the FMU's variable names).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ControllerParams {
-    /// `mode`: 0 PID-type IT2 fuzzy, 1 PID.
-    pub mode: i32,
-    /// `alpha`: blurring degree in `[0, 1]`.
+    /// PID-type IT2 fuzzy or plain PID.
+    pub mode: ControllerMode,
+    /// Blurring degree in `[0, 1]`.
     pub alpha: f64,
-    /// `Ku`: output scaling factor (N m).
+    /// Output scaling factor (N m).
     pub ku: f64,
-    /// `Kp`: error scaling factor (1/rad).
+    /// Error scaling factor (1/rad).
     pub kp: f64,
-    /// `Kd`: error-rate scaling factor (s/rad).
+    /// Error-rate scaling factor (s/rad).
     pub kd: f64,
-    /// `Ki`: integral gain (1/s).
+    /// Integral gain (1/s).
     pub ki: f64,
-    /// `Ka`: proportional (PD) gain on `U`.
+    /// Proportional (PD) gain on `U`.
     pub ka: f64,
-    /// `c_1..c_4`: centres of the consequent sets Y1..Y4.
+    /// Centres of the consequent sets Y1..Y4.
     pub centres: [f64; 4],
-    /// `type_reducer`: 0 KM, 1 EKM, 2 EIASC, 3 Nie-Tan.
-    pub type_reducer: i32,
-    /// `tau_max`: torque limit (N m), > 0.
+    /// The type-reduction algorithm of the fuzzy core.
+    pub type_reducer: TypeReducer,
+    /// Torque limit (N m), > 0.
     pub tau_max: f64,
-    /// `pid_Kp` (N m/rad).
+    /// PID mode: proportional gain (N m/rad).
     pub pid_kp: f64,
-    /// `pid_Ki` (N m/(rad s)).
+    /// PID mode: integral gain (N m/(rad s)).
     pub pid_ki: f64,
-    /// `pid_Kd` (N m s/rad).
+    /// PID mode: derivative gain (N m s/rad).
     pub pid_kd: f64,
 }
 
 impl Default for ControllerParams {
-    /// The defaults of docs/model.md 4.1: mode 0, alpha 0.5, Ku 44, Kp 10.2423, Kd 0.2419,
-    /// Ki 0.3440, Ka 0.7715, c = (-1, -1/3, 1/3, 1), type_reducer 0, tau_max 100,
+    /// The defaults of docs/model.md 4.1: fuzzy PID-type mode, alpha 0.5, Ku 44, Kp 10.2423,
+    /// Kd 0.2419, Ki 0.3440, Ka 0.7715, c = (-1, -1/3, 1/3, 1), Karnik-Mendel, tau_max 100,
     /// pid_Kp 2000, pid_Ki 0, pid_Kd 60.
     fn default() -> Self {
         Self {
-            mode: MODE_FUZZY_PID,
+            mode: ControllerMode::FuzzyPid,
             alpha: 0.5,
             ku: 44.0,
             kp: 10.2423,
@@ -105,7 +77,7 @@ impl Default for ControllerParams {
             ki: 0.3440,
             ka: 0.7715,
             centres: DEFAULT_CENTRES,
-            type_reducer: TypeReducer::KarnikMendel.code(),
+            type_reducer: TypeReducer::KarnikMendel,
             tau_max: 100.0,
             pid_kp: 2000.0,
             pid_ki: 0.0,
@@ -114,11 +86,68 @@ impl Default for ControllerParams {
     }
 }
 
-/// An invalid parameter: its FMU variable name, value and the reason.
+/// A real-valued parameter of [`ControllerParams`], named by its field.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Param {
+    /// `alpha`.
+    Alpha,
+    /// `ku`.
+    Ku,
+    /// `kp`.
+    Kp,
+    /// `kd`.
+    Kd,
+    /// `ki`.
+    Ki,
+    /// `ka`.
+    Ka,
+    /// `centres[index]`, `index` in `0..4`.
+    Centre(usize),
+    /// `tau_max`.
+    TauMax,
+    /// `pid_kp`.
+    PidKp,
+    /// `pid_ki`.
+    PidKi,
+    /// `pid_kd`.
+    PidKd,
+}
+
+impl Param {
+    /// The field of [`ControllerParams`] (`"centres"` for every centre).
+    #[must_use]
+    pub const fn field(self) -> &'static str {
+        match self {
+            Self::Alpha => "alpha",
+            Self::Ku => "ku",
+            Self::Kp => "kp",
+            Self::Kd => "kd",
+            Self::Ki => "ki",
+            Self::Ka => "ka",
+            Self::Centre(_) => "centres",
+            Self::TauMax => "tau_max",
+            Self::PidKp => "pid_kp",
+            Self::PidKi => "pid_ki",
+            Self::PidKd => "pid_kd",
+        }
+    }
+}
+
+impl core::fmt::Display for Param {
+    /// The field, with the index for a centre: `ku`, `centres[1]`.
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Centre(index) => write!(f, "centres[{index}]"),
+            other => f.write_str(other.field()),
+        }
+    }
+}
+
+/// An invalid parameter: which one, its value and the reason.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ParamError {
-    /// FMU variable name, e.g. `"alpha"`, `"Ku"`, `"c_2"`, `"tau_max"`.
-    pub name: &'static str,
+    /// The offending parameter.
+    pub param: Param,
     /// The rejected value.
     pub value: f64,
     /// Why it was rejected.
@@ -130,95 +159,71 @@ impl core::fmt::Display for ParamError {
         write!(
             f,
             "invalid parameter {} = {:?}: {}",
-            self.name, self.value, self.reason
+            self.param, self.value, self.reason
         )
     }
 }
 
 impl std::error::Error for ParamError {}
 
-const CENTRE_NAMES: [&str; 4] = ["c_1", "c_2", "c_3", "c_4"];
-
 impl ControllerParams {
-    /// Check every parameter; the error names the first offending FMU variable.
+    /// Check every parameter; the error names the first offending one.
     ///
-    /// Rejected: unknown `mode` or `type_reducer` codes, non-finite values, `alpha` outside
-    /// `[0, 1]`, negative gains (`Ku`, `Kp`, `Kd`, `Ki`, `Ka`, `pid_Kp`, `pid_Ki`, `pid_Kd`),
-    /// `tau_max <= 0`. Zero gains and equal centres are allowed.
+    /// Rejected: non-finite values, `alpha` outside `[0, 1]`, negative gains (`ku`, `kp`, `kd`,
+    /// `ki`, `ka`, `pid_kp`, `pid_ki`, `pid_kd`), `tau_max <= 0`. Zero gains and equal centres
+    /// are allowed.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let err = |name, value, reason| {
+        let err = |param, value, reason| {
             Err(ParamError {
-                name,
+                param,
                 value,
                 reason,
             })
         };
-        if ControllerMode::from_code(self.mode).is_none() {
-            return err(
-                "mode",
-                f64::from(self.mode),
-                "unknown mode (0 IT2 fuzzy PID-type, 1 PID)",
-            );
-        }
-        if TypeReducer::from_code(self.type_reducer).is_none() {
-            return err(
-                "type_reducer",
-                f64::from(self.type_reducer),
-                "unknown type reducer (0 KM, 1 EKM, 2 EIASC, 3 Nie-Tan)",
-            );
-        }
         if !self.alpha.is_finite() {
-            return err("alpha", self.alpha, "not finite");
+            return err(Param::Alpha, self.alpha, "not finite");
         }
         if !(0.0..=1.0).contains(&self.alpha) {
             return err(
-                "alpha",
+                Param::Alpha,
                 self.alpha,
                 "the blurring degree must lie in [0, 1]",
             );
         }
         let gains = [
-            ("Ku", self.ku),
-            ("Kp", self.kp),
-            ("Kd", self.kd),
-            ("Ki", self.ki),
-            ("Ka", self.ka),
-            ("pid_Kp", self.pid_kp),
-            ("pid_Ki", self.pid_ki),
-            ("pid_Kd", self.pid_kd),
+            (Param::Ku, self.ku),
+            (Param::Kp, self.kp),
+            (Param::Kd, self.kd),
+            (Param::Ki, self.ki),
+            (Param::Ka, self.ka),
+            (Param::PidKp, self.pid_kp),
+            (Param::PidKi, self.pid_ki),
+            (Param::PidKd, self.pid_kd),
         ];
-        for (name, v) in gains {
+        for (param, v) in gains {
             if !v.is_finite() {
-                return err(name, v, "not finite");
+                return err(param, v, "not finite");
             }
             if v < 0.0 {
-                return err(name, v, "gains must be non-negative");
+                return err(param, v, "gains must be non-negative");
             }
         }
-        for (name, &v) in CENTRE_NAMES.iter().zip(&self.centres) {
+        for (index, &v) in self.centres.iter().enumerate() {
             if !v.is_finite() {
-                return err(name, v, "not finite");
+                return err(Param::Centre(index), v, "not finite");
             }
         }
         if !self.tau_max.is_finite() {
-            return err("tau_max", self.tau_max, "not finite");
+            return err(Param::TauMax, self.tau_max, "not finite");
         }
         if !(self.tau_max > 0.0) {
-            return err("tau_max", self.tau_max, "the torque limit must be positive");
+            return err(
+                Param::TauMax,
+                self.tau_max,
+                "the torque limit must be positive",
+            );
         }
         Ok(())
-    }
-
-    /// The mode (`None` for an unknown code).
-    #[must_use]
-    pub fn mode(&self) -> Option<ControllerMode> {
-        ControllerMode::from_code(self.mode)
-    }
-
-    /// The type reducer (`None` for an unknown code).
-    #[must_use]
-    pub fn reducer(&self) -> Option<TypeReducer> {
-        TypeReducer::from_code(self.type_reducer)
     }
 
     /// The fuzzy core configuration (product t-norm, as the paper).
@@ -227,7 +232,7 @@ impl ControllerParams {
         FlcConfig {
             alpha: self.alpha,
             centres: self.centres,
-            reducer: self.reducer().unwrap_or_default(),
+            reducer: self.type_reducer,
             tnorm: TNorm::Product,
         }
     }
@@ -349,7 +354,6 @@ pub struct ControllerState {
 #[serde(try_from = "ControllerState", into = "ControllerState")]
 pub struct SampledController {
     state: ControllerState,
-    mode: ControllerMode,
     flc: It2Flc,
 }
 
@@ -382,24 +386,19 @@ impl SampledController {
     /// Validate the parameters and build the controller with `I_0 = 0`.
     pub fn new(params: ControllerParams) -> Result<Self, ParamError> {
         params.validate()?;
-        let mode = params.mode().ok_or(ParamError {
-            name: "mode",
-            value: f64::from(params.mode),
-            reason: "unknown mode",
-        })?;
         let flc = It2Flc::new(params.flc_config()).map_err(|e| match e {
             FlcError::Alpha(a) => ParamError {
-                name: "alpha",
+                param: Param::Alpha,
                 value: a,
                 reason: "the blurring degree must lie in [0, 1]",
             },
             FlcError::Centre { index, value } => ParamError {
-                name: CENTRE_NAMES[index],
+                param: Param::Centre(index),
                 value,
                 reason: "not finite",
             },
             FlcError::Centroid { index, .. } => ParamError {
-                name: CENTRE_NAMES[index],
+                param: Param::Centre(index),
                 value: params.centres[index],
                 reason: "too large: the consequent set degenerates in floating point",
             },
@@ -412,7 +411,6 @@ impl SampledController {
                 steps: 0,
                 last_outputs: None,
             },
-            mode,
             flc,
         })
     }
@@ -439,7 +437,7 @@ impl SampledController {
     /// `e` in mode 1.
     #[must_use]
     pub fn integral(&self) -> [f64; 3] {
-        match self.mode {
+        match self.state.params.mode {
             ControllerMode::FuzzyPid => self.state.integral_u,
             ControllerMode::Pid => self.state.integral_e,
         }
@@ -488,7 +486,7 @@ impl SampledController {
             return Err(ControllerError::InvalidStepSize { h });
         }
         let (out, increments) = self.law(inputs)?;
-        let integral = match self.mode {
+        let integral = match self.state.params.mode {
             ControllerMode::FuzzyPid => &mut self.state.integral_u,
             ControllerMode::Pid => &mut self.state.integral_e,
         };
@@ -518,7 +516,7 @@ impl SampledController {
             if !ed.is_finite() {
                 return Err(ControllerError::Overflow { name: ED_NAMES[j] });
             }
-            let (raw, u, w) = match self.mode {
+            let (raw, u, w) = match self.state.params.mode {
                 ControllerMode::FuzzyPid => {
                     // Kp, Kd finite and >= 0, e finite: the products are finite or +-inf,
                     // never NaN, and the clamp maps them into [-1, 1].

@@ -45,7 +45,7 @@ pub mod sets;
 pub use centroid::{CentroidError, centroid, centroid_on};
 pub use controller::{
     ControllerError, ControllerInputs, ControllerMode, ControllerOutputs, ControllerParams,
-    ControllerState, ParamError, SampledController,
+    ControllerState, Param, ParamError, SampledController,
 };
 pub use flc::{FlcConfig, FlcError, It2Flc, Type1Flc};
 pub use interval::Interval;

@@ -30,51 +30,28 @@ use crate::interval::Interval;
 /// Largest rule count reduced without heap allocation by [`TypeReducer::reduce`].
 pub const STACK_RULES: usize = 32;
 
-/// The type-reduction algorithm (docs/model.md section 4.1 parameter `type_reducer`, codes 0..=3).
+/// The type-reduction algorithm (docs/model.md section 4.1 parameter `type_reducer`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 pub enum TypeReducer {
-    /// Karnik-Mendel iterative switch-point algorithm (code 0, the default). Exact.
+    /// Karnik-Mendel iterative switch-point algorithm (the default). Exact.
     #[default]
     KarnikMendel,
-    /// Enhanced KM (Wu and Mendel 2009): better start, incremental sums (code 1). Exact.
+    /// Enhanced KM (Wu and Mendel 2009): better start, incremental sums. Exact.
     EnhancedKarnikMendel,
-    /// Enhanced iterative algorithm with stop condition (Wu and Nie 2011) (code 2). Exact.
+    /// Enhanced iterative algorithm with stop condition (Wu and Nie 2011). Exact.
     Eiasc,
-    /// Nie-Tan closed-form approximation (code 3); returns a degenerate interval `[y, y]`.
+    /// Nie-Tan closed-form approximation; returns a degenerate interval `[y, y]`.
     NieTan,
 }
 
 impl TypeReducer {
-    /// All reducers in code order.
+    /// All reducers, in the order of docs/model.md 4.1.
     pub const ALL: [Self; 4] = [
         Self::KarnikMendel,
         Self::EnhancedKarnikMendel,
         Self::Eiasc,
         Self::NieTan,
     ];
-
-    /// Integer code of docs/model.md section 4.1: 0 KM, 1 EKM, 2 EIASC, 3 Nie-Tan.
-    #[must_use]
-    pub const fn code(self) -> i32 {
-        match self {
-            Self::KarnikMendel => 0,
-            Self::EnhancedKarnikMendel => 1,
-            Self::Eiasc => 2,
-            Self::NieTan => 3,
-        }
-    }
-
-    /// The reducer with code `code` (docs/model.md 4.1), `None` for an unknown code.
-    #[must_use]
-    pub const fn from_code(code: i32) -> Option<Self> {
-        match code {
-            0 => Some(Self::KarnikMendel),
-            1 => Some(Self::EnhancedKarnikMendel),
-            2 => Some(Self::Eiasc),
-            3 => Some(Self::NieTan),
-            _ => None,
-        }
-    }
 
     /// Short name: "KM", "EKM", "EIASC", "Nie-Tan".
     #[must_use]

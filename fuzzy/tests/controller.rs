@@ -1,9 +1,8 @@
 //! The sampled three-joint controller (docs/model.md 1.1 and 4.2 timing).
 
-use it2_fuzzy::controller::{MODE_FUZZY_PID, MODE_PID};
 use it2_fuzzy::{
-    ControllerError, ControllerInputs, ControllerParams, ControllerState, SampledController,
-    TypeReducer,
+    ControllerError, ControllerInputs, ControllerMode, ControllerParams, ControllerState, Param,
+    SampledController, TypeReducer,
 };
 
 fn inputs_e_ed(e: [f64; 3], ed: [f64; 3]) -> ControllerInputs {
@@ -23,12 +22,12 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 #[test]
 fn defaults_are_the_model_defaults() {
     let p = ControllerParams::default();
-    assert_eq!(p.mode, 0);
+    assert_eq!(p.mode, ControllerMode::FuzzyPid);
     assert_eq!(p.alpha, 0.5);
     assert_eq!(p.ku, 44.0);
     assert_eq!((p.kp, p.kd, p.ki, p.ka), (10.2423, 0.2419, 0.3440, 0.7715));
     assert_eq!(p.centres, [-1.0, -1.0 / 3.0, 1.0 / 3.0, 1.0]);
-    assert_eq!(p.type_reducer, 0);
+    assert_eq!(p.type_reducer, TypeReducer::KarnikMendel);
     assert_eq!(p.tau_max, 100.0);
     assert_eq!((p.pid_kp, p.pid_ki, p.pid_kd), (2000.0, 0.0, 60.0));
     assert!(p.validate().is_ok());
@@ -137,7 +136,7 @@ fn clamps_hold() {
 #[test]
 fn pid_mode() {
     let params = ControllerParams {
-        mode: MODE_PID,
+        mode: ControllerMode::Pid,
         pid_kp: 100.0,
         pid_ki: 10.0,
         pid_kd: 5.0,
@@ -164,10 +163,11 @@ fn pid_mode() {
 #[test]
 fn exact_reducers_give_the_same_torque() {
     let inp = inputs_e_ed([0.03, -0.05, 0.2], [0.5, 1.5, -0.7]);
-    let taus: Vec<[f64; 3]> = (0..3)
-        .map(|code| {
+    let taus: Vec<[f64; 3]> = TypeReducer::ALL[..3]
+        .iter()
+        .map(|&type_reducer| {
             let p = ControllerParams {
-                type_reducer: code,
+                type_reducer,
                 ..ControllerParams::default()
             };
             SampledController::new(p)
@@ -184,77 +184,83 @@ fn exact_reducers_give_the_same_torque() {
     }
 }
 
-fn rejected(p: ControllerParams) -> String {
+fn rejected(p: ControllerParams) -> Param {
     let e = p.validate().unwrap_err();
     let e2 = SampledController::new(p).unwrap_err();
-    assert_eq!((e2.name, e2.reason), (e.name, e.reason));
+    assert_eq!((e2.param, e2.reason), (e.param, e.reason));
     let msg = e.to_string();
-    assert!(msg.contains(e.name), "{msg}");
-    e.name.to_string()
+    assert!(msg.contains(&e.param.to_string()), "{msg}");
+    e.param
 }
 
 #[test]
-fn validation_names_the_variable() {
+fn validation_names_the_parameter() {
     let d = ControllerParams::default();
-    assert_eq!(rejected(ControllerParams { alpha: 1.5, ..d }), "alpha");
-    assert_eq!(rejected(ControllerParams { alpha: -0.01, ..d }), "alpha");
+    assert_eq!(rejected(ControllerParams { alpha: 1.5, ..d }), Param::Alpha);
+    assert_eq!(
+        rejected(ControllerParams { alpha: -0.01, ..d }),
+        Param::Alpha
+    );
     assert_eq!(
         rejected(ControllerParams {
             alpha: f64::NAN,
             ..d
         }),
-        "alpha"
+        Param::Alpha
     );
-    assert_eq!(rejected(ControllerParams { ku: -1.0, ..d }), "Ku");
-    assert_eq!(rejected(ControllerParams { kp: -1.0, ..d }), "Kp");
+    assert_eq!(rejected(ControllerParams { ku: -1.0, ..d }), Param::Ku);
+    assert_eq!(rejected(ControllerParams { kp: -1.0, ..d }), Param::Kp);
     assert_eq!(
         rejected(ControllerParams {
             kd: f64::INFINITY,
             ..d
         }),
-        "Kd"
+        Param::Kd
     );
-    assert_eq!(rejected(ControllerParams { ki: -0.1, ..d }), "Ki");
-    assert_eq!(rejected(ControllerParams { ka: -0.1, ..d }), "Ka");
-    assert_eq!(rejected(ControllerParams { tau_max: 0.0, ..d }), "tau_max");
-    assert_eq!(rejected(ControllerParams { tau_max: -5.0, ..d }), "tau_max");
+    assert_eq!(rejected(ControllerParams { ki: -0.1, ..d }), Param::Ki);
+    assert_eq!(rejected(ControllerParams { ka: -0.1, ..d }), Param::Ka);
+    assert_eq!(
+        rejected(ControllerParams { tau_max: 0.0, ..d }),
+        Param::TauMax
+    );
+    assert_eq!(
+        rejected(ControllerParams { tau_max: -5.0, ..d }),
+        Param::TauMax
+    );
     assert_eq!(
         rejected(ControllerParams {
             tau_max: f64::INFINITY,
             ..d
         }),
-        "tau_max"
+        Param::TauMax
     );
-    assert_eq!(rejected(ControllerParams { pid_kp: -1.0, ..d }), "pid_Kp");
+    assert_eq!(
+        rejected(ControllerParams { pid_kp: -1.0, ..d }),
+        Param::PidKp
+    );
     assert_eq!(
         rejected(ControllerParams {
             pid_ki: f64::NAN,
             ..d
         }),
-        "pid_Ki"
-    );
-    assert_eq!(rejected(ControllerParams { pid_kd: -1.0, ..d }), "pid_Kd");
-    assert_eq!(rejected(ControllerParams { mode: 2, ..d }), "mode");
-    assert_eq!(
-        rejected(ControllerParams {
-            type_reducer: 4,
-            ..d
-        }),
-        "type_reducer"
+        Param::PidKi
     );
     assert_eq!(
-        rejected(ControllerParams {
-            type_reducer: -1,
-            ..d
-        }),
-        "type_reducer"
+        rejected(ControllerParams { pid_kd: -1.0, ..d }),
+        Param::PidKd
     );
     let mut c = d.centres;
     c[1] = f64::NAN;
-    assert_eq!(rejected(ControllerParams { centres: c, ..d }), "c_2");
+    assert_eq!(
+        rejected(ControllerParams { centres: c, ..d }),
+        Param::Centre(1)
+    );
     c[1] = 0.0;
     c[3] = f64::NEG_INFINITY;
-    assert_eq!(rejected(ControllerParams { centres: c, ..d }), "c_4");
+    assert_eq!(
+        rejected(ControllerParams { centres: c, ..d }),
+        Param::Centre(3)
+    );
     let msg = ControllerParams { alpha: 1.5, ..d }
         .validate()
         .unwrap_err()
@@ -280,15 +286,15 @@ fn validation_names_the_variable() {
         ControllerParams { alpha: 0.0, ..d },
         ControllerParams { alpha: 1.0, ..d },
         ControllerParams {
-            type_reducer: 3,
+            type_reducer: TypeReducer::NieTan,
             ..d
         },
         ControllerParams {
-            mode: MODE_PID,
+            mode: ControllerMode::Pid,
             ..d
         },
         ControllerParams {
-            mode: MODE_FUZZY_PID,
+            mode: ControllerMode::FuzzyPid,
             ..d
         },
     ] {
@@ -370,7 +376,7 @@ fn non_finite_inputs_are_named() {
 
 #[test]
 fn huge_finite_inputs_saturate_without_nan() {
-    for mode in [MODE_FUZZY_PID, MODE_PID] {
+    for mode in [ControllerMode::FuzzyPid, ControllerMode::Pid] {
         let mut c = SampledController::new(ControllerParams {
             mode,
             ..ControllerParams::default()
@@ -392,7 +398,11 @@ fn huge_finite_inputs_saturate_without_nan() {
 
 #[test]
 fn serde_round_trip_is_exact() {
-    for (mode, reducer) in [(MODE_FUZZY_PID, 0), (MODE_FUZZY_PID, 2), (MODE_PID, 0)] {
+    for (mode, reducer) in [
+        (ControllerMode::FuzzyPid, TypeReducer::KarnikMendel),
+        (ControllerMode::FuzzyPid, TypeReducer::Eiasc),
+        (ControllerMode::Pid, TypeReducer::KarnikMendel),
+    ] {
         let p = ControllerParams {
             mode,
             type_reducer: reducer,
@@ -435,12 +445,11 @@ fn serde_round_trip_is_exact() {
 }
 
 #[test]
-fn reducer_accessor() {
+fn the_type_reducer_reaches_the_fuzzy_core() {
     let p = ControllerParams {
-        type_reducer: 1,
+        type_reducer: TypeReducer::EnhancedKarnikMendel,
         ..ControllerParams::default()
     };
-    assert_eq!(p.reducer(), Some(TypeReducer::EnhancedKarnikMendel));
     let c = SampledController::new(p).unwrap();
     assert_eq!(c.flc().config().reducer, TypeReducer::EnhancedKarnikMendel);
 }
@@ -453,5 +462,8 @@ fn absurd_centre_is_named() {
         centres: c,
         ..ControllerParams::default()
     };
-    assert_eq!(SampledController::new(p).unwrap_err().name, "c_3");
+    assert_eq!(
+        SampledController::new(p).unwrap_err().param,
+        Param::Centre(2)
+    );
 }

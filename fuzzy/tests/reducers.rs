@@ -310,13 +310,7 @@ fn no_rule_fired_and_invalid_inputs() {
 }
 
 #[test]
-fn codes_round_trip() {
-    for (i, r) in TypeReducer::ALL.iter().enumerate() {
-        assert_eq!(r.code(), i as i32);
-        assert_eq!(TypeReducer::from_code(i as i32), Some(*r));
-    }
-    assert_eq!(TypeReducer::from_code(4), None);
-    assert_eq!(TypeReducer::from_code(-1), None);
+fn the_default_reducer_is_karnik_mendel() {
     assert_eq!(TypeReducer::default(), TypeReducer::KarnikMendel);
 }
 

@@ -5,6 +5,7 @@ mod common;
 use std::sync::Arc;
 
 use cosim::runner::{ParamValue, Runner, StepControl, System};
+use it2_fuzzy::TypeReducer;
 use master::direct::DirectLoop;
 use master::objectives::{self, ObjectiveColumns};
 
@@ -58,7 +59,7 @@ fn fmi_loop_equals_direct_loop_to_1e_12() {
     direct.controller.alpha = 0.3;
     direct.controller.kp = 20.0;
     direct.controller.ki = 1.0;
-    direct.controller.type_reducer = 2;
+    direct.controller.type_reducer = TypeReducer::Eiasc;
     let direct = direct.run();
     let d = max_diff(&fmi.data, &direct.data);
     assert!(
