@@ -141,7 +141,7 @@ impl Dynamics {
     /// The lumped model of `params` (not validated; see [`RobotParams::validate`]).
     pub fn new(params: &RobotParams) -> Self {
         Self {
-            kinematics: Kinematics::new(params),
+            kinematics: Kinematics::new(&params.geometry),
             i_l: params.i_l(),
             m_n: params.m_n(),
             arm_moment: params.arm_moment(),

@@ -18,8 +18,7 @@
 use core::fmt;
 
 use nalgebra::{Matrix3, Vector3};
-
-use crate::params::RobotParams;
+use serde::{Deserialize, Serialize};
 
 /// Parallel (type II) singularity threshold on `|det(unit rod vectors)|` (docs/model.md 2.2).
 pub const PARALLEL_SINGULARITY_THRESHOLD: f64 = 1e-6;
@@ -208,22 +207,43 @@ fn wrap(a: f64) -> f64 {
     }
 }
 
-/// The geometry of the robot: `R_base`, `r_platform`, `l_arm` (`la`), `l_rod` (`lb`).
+/// The geometry of the robot (docs/model.md 2.3): `R_base`, `r_platform`, `l_arm` (`la`),
+/// `l_rod` (`lb`). Serde uses those names.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Geometry {
+    /// `R_base` (m): base radius, centre to shoulder axis.
+    #[serde(rename = "R_base")]
+    pub r_base: f64,
+    /// `r_platform` (m): platform radius, centre to rod joint.
+    pub r_platform: f64,
+    /// `l_arm` (m): active arm length `la`.
+    pub l_arm: f64,
+    /// `l_rod` (m): passive rod length `lb`.
+    pub l_rod: f64,
+}
+
+impl Default for Geometry {
+    /// The defaults of docs/model.md 2.3.
+    fn default() -> Self {
+        Self {
+            r_base: 0.200,
+            r_platform: 0.045,
+            l_arm: 0.350,
+            l_rod: 0.750,
+        }
+    }
+}
+
+/// The kinematics of one [`Geometry`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Kinematics {
-    /// `R_base` (m).
-    pub r_base: f64,
-    /// `r_platform` (m).
-    pub r_platform: f64,
-    /// `l_arm`, `la` (m).
-    pub l_arm: f64,
-    /// `l_rod`, `lb` (m).
-    pub l_rod: f64,
+    /// The geometry.
+    pub geometry: Geometry,
 }
 
 impl Default for Kinematics {
     fn default() -> Self {
-        Self::new(&RobotParams::default())
+        Self::new(&Geometry::default())
     }
 }
 
@@ -258,19 +278,16 @@ pub struct Configuration {
 }
 
 impl Kinematics {
-    /// The geometry of `params`.
-    pub fn new(params: &RobotParams) -> Self {
+    /// The kinematics of `geometry`.
+    pub fn new(geometry: &Geometry) -> Self {
         Self {
-            r_base: params.r_base,
-            r_platform: params.r_platform,
-            l_arm: params.l_arm,
-            l_rod: params.l_rod,
+            geometry: *geometry,
         }
     }
 
     /// Shoulder point `S_i = Rz(phi_i) (R, 0, 0)` (m).
     pub fn shoulder(&self, i: usize) -> Vector3<f64> {
-        from_chain(i, &Vector3::new(self.r_base, 0.0, 0.0))
+        from_chain(i, &Vector3::new(self.geometry.r_base, 0.0, 0.0))
     }
 
     /// Elbow point `E_i = Rz(phi_i) (R + la cos q_i, 0, -la sin q_i)` (m).
@@ -278,7 +295,11 @@ impl Kinematics {
         let (s, c) = q_i.sin_cos();
         from_chain(
             i,
-            &Vector3::new(self.r_base + self.l_arm * c, 0.0, -self.l_arm * s),
+            &Vector3::new(
+                self.geometry.r_base + self.geometry.l_arm * c,
+                0.0,
+                -self.geometry.l_arm * s,
+            ),
         )
     }
 
@@ -307,11 +328,11 @@ impl Kinematics {
                 reason: Unreachability::NotFinite,
             });
         }
-        let (la, lb) = (self.l_arm, self.l_rod);
+        let (la, lb) = (self.geometry.l_arm, self.geometry.l_rod);
         let mut q = Vector3::zeros();
         for i in 0..3 {
             let p = to_chain(i, x);
-            let a = p.x + self.r_platform - self.r_base;
+            let a = p.x + self.geometry.r_platform - self.geometry.r_base;
             let lb2 = lb * lb - p.y * p.y;
             let d2 = a * a + p.z * p.z;
             let d = d2.sqrt();
@@ -386,13 +407,16 @@ impl Kinematics {
                 reason: Unreachability::AngleOutOfRange,
             });
         }
-        let rr = self.r_base - self.r_platform;
+        let rr = self.geometry.r_base - self.geometry.r_platform;
         let centre = |i: usize| {
             let (s, c) = sc[i];
-            from_chain(i, &Vector3::new(rr + self.l_arm * c, 0.0, -self.l_arm * s))
+            from_chain(
+                i,
+                &Vector3::new(rr + self.geometry.l_arm * c, 0.0, -self.geometry.l_arm * s),
+            )
         };
         let (c1, c2, c3) = (centre(0), centre(1), centre(2));
-        let scale = self.r_base + self.r_platform + self.l_arm;
+        let scale = self.geometry.r_base + self.geometry.r_platform + self.geometry.l_arm;
         let e12 = c2 - c1;
         let d = e12.norm();
         if !(d > 1e-12 * scale) {
@@ -410,7 +434,7 @@ impl Kinematics {
         let ez = ex.cross(&ey);
         let px = 0.5 * d;
         let py = (i * i + j * j - 2.0 * i * px) * (0.5 / j);
-        let h2 = self.l_rod * self.l_rod - px * px - py * py;
+        let h2 = self.geometry.l_rod * self.geometry.l_rod - px * px - py * py;
         if !(h2 >= 0.0) {
             return Err(KinematicsError::Unreachable {
                 target,
@@ -446,7 +470,7 @@ impl Kinematics {
         sc: &[(f64, f64); 3],
         x: Vector3<f64>,
     ) -> Result<Configuration, KinematicsError> {
-        let (la, lb) = (self.l_arm, self.l_rod);
+        let (la, lb) = (self.geometry.l_arm, self.geometry.l_rod);
         let mut rods = [Vector3::zeros(); 3];
         let mut tangents = [Vector3::zeros(); 3];
         let mut arms = [Vector3::zeros(); 3];
@@ -454,8 +478,8 @@ impl Kinematics {
         for i in 0..3 {
             let (s, c) = sc[i];
             let arm = from_chain(i, &Vector3::new(la * c, 0.0, -la * s));
-            let elbow = from_chain(i, &Vector3::new(self.r_base, 0.0, 0.0)) + arm;
-            let joint = x + from_chain(i, &Vector3::new(self.r_platform, 0.0, 0.0));
+            let elbow = from_chain(i, &Vector3::new(self.geometry.r_base, 0.0, 0.0)) + arm;
+            let joint = x + from_chain(i, &Vector3::new(self.geometry.r_platform, 0.0, 0.0));
             rods[i] = joint - elbow;
             tangents[i] = from_chain(i, &Vector3::new(-la * s, 0.0, -la * c));
             arms[i] = arm;

@@ -49,8 +49,10 @@ pub mod trajectory;
 pub use nalgebra;
 
 pub use dynamics::{DynamicTerms, Dynamics, DynamicsError};
-pub use kinematics::{Configuration, Kinematics, KinematicsError, Target, Unreachability};
-pub use params::{ParamError, RobotParams, TRAJECTORY_START, UnknownParam};
+pub use kinematics::{
+    Configuration, Geometry, Kinematics, KinematicsError, Target, Unreachability,
+};
+pub use params::{ParamError, RobotParams, UnknownParam};
 pub use plant::{
     DEFAULT_H_MAX, DEFAULT_Q0, H_MAX_FLOOR, MAX_SUB_STEPS, Plant, PlantError, PlantState,
     check_h_max, sub_steps,

@@ -2,84 +2,137 @@
 
 use core::fmt;
 
-use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::kinematics::{Kinematics, KinematicsError};
-
-/// The nominal start of the paper's trajectory (Eq. 16 at t = 0), in metres.
-///
-/// [`RobotParams::validate`] requires the geometry to reach it.
-pub const TRAJECTORY_START: [f64; 3] = [0.0, 0.0, -0.6769];
+use crate::kinematics::Geometry;
 
 /// Physical parameters of the Delta robot (docs/model.md 2.3).
 ///
 /// Field names are the names of docs/model.md 2.3 in snake case; [`RobotParams::NAMES`],
 /// [`RobotParams::get`] and [`RobotParams::set`] use those names exactly (`R_base`, `I_arm`, `Fv`,
-/// ...), which are also the plant FMU's parameter names. Serde uses those names as well.
+/// ...), which are also the plant FMU's parameter names. The geometry (`R_base`, `r_platform`,
+/// `l_arm`, `l_rod`) is the kinematics' [`Geometry`]. Serde writes all sixteen parameters flat,
+/// under those names and in table order (the geometry is not nested).
 ///
 /// All torques, inertias and friction are joint side (after the reducer).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(from = "FlatRobotParams", into = "FlatRobotParams")]
 pub struct RobotParams {
-    /// `R_base` (m): base radius, centre to shoulder axis.
-    #[serde(rename = "R_base")]
-    pub r_base: f64,
-    /// `r_platform` (m): platform radius, centre to rod joint.
-    #[serde(rename = "r_platform")]
-    pub r_platform: f64,
-    /// `l_arm` (m): active arm length `la`.
-    #[serde(rename = "l_arm")]
-    pub l_arm: f64,
-    /// `l_rod` (m): passive rod length `lb`.
-    #[serde(rename = "l_rod")]
-    pub l_rod: f64,
+    /// `R_base`, `r_platform`, `l_arm`, `l_rod`.
+    pub geometry: Geometry,
     /// `m_arm` (kg): one active arm.
-    #[serde(rename = "m_arm")]
     pub m_arm: f64,
     /// `l_arm_com` (m): arm centre of mass from the joint axis.
-    #[serde(rename = "l_arm_com")]
     pub l_arm_com: f64,
     /// `I_arm` (kg m^2): arm about the joint axis.
-    #[serde(rename = "I_arm")]
     pub i_arm: f64,
     /// `I_motor` (kg m^2): rotor and reducer reflected to the joint.
-    #[serde(rename = "I_motor")]
     pub i_motor: f64,
     /// `m_rod` (kg): one of the six rods.
-    #[serde(rename = "m_rod")]
     pub m_rod: f64,
     /// `rod_lump_elbow` (-): share of each rod's mass lumped at the elbow.
-    #[serde(rename = "rod_lump_elbow")]
     pub rod_lump_elbow: f64,
     /// `m_platform` (kg): travelling plate and gripper.
-    #[serde(rename = "m_platform")]
     pub m_platform: f64,
     /// `m_payload` (kg): payload.
-    #[serde(rename = "m_payload")]
     pub m_payload: f64,
     /// `Fv` (N m s/rad): viscous friction per joint (Eq. 7).
-    #[serde(rename = "Fv")]
     pub fv: f64,
     /// `Fc` (N m): Coulomb friction per joint (Eq. 7).
-    #[serde(rename = "Fc")]
     pub fc: f64,
     /// `eps_sgn` (rad/s): width of the smoothed sign, `sgn(qd) ~ tanh(qd / eps_sgn)`;
     /// `eps_sgn <= 0` selects the pure sign.
-    #[serde(rename = "eps_sgn")]
     pub eps_sgn: f64,
     /// `g` (m/s^2): gravity, acting along -z.
-    #[serde(rename = "g")]
     pub g: f64,
+}
+
+/// The serde form of [`RobotParams`]: the sixteen parameters flat, in table order, under their
+/// names (as before the geometry had a type of its own, so stored FMU states and files read).
+#[derive(Serialize, Deserialize)]
+struct FlatRobotParams {
+    #[serde(rename = "R_base")]
+    r_base: f64,
+    r_platform: f64,
+    l_arm: f64,
+    l_rod: f64,
+    m_arm: f64,
+    l_arm_com: f64,
+    #[serde(rename = "I_arm")]
+    i_arm: f64,
+    #[serde(rename = "I_motor")]
+    i_motor: f64,
+    m_rod: f64,
+    rod_lump_elbow: f64,
+    m_platform: f64,
+    m_payload: f64,
+    #[serde(rename = "Fv")]
+    fv: f64,
+    #[serde(rename = "Fc")]
+    fc: f64,
+    eps_sgn: f64,
+    g: f64,
+}
+
+impl From<FlatRobotParams> for RobotParams {
+    fn from(p: FlatRobotParams) -> Self {
+        Self {
+            geometry: Geometry {
+                r_base: p.r_base,
+                r_platform: p.r_platform,
+                l_arm: p.l_arm,
+                l_rod: p.l_rod,
+            },
+            m_arm: p.m_arm,
+            l_arm_com: p.l_arm_com,
+            i_arm: p.i_arm,
+            i_motor: p.i_motor,
+            m_rod: p.m_rod,
+            rod_lump_elbow: p.rod_lump_elbow,
+            m_platform: p.m_platform,
+            m_payload: p.m_payload,
+            fv: p.fv,
+            fc: p.fc,
+            eps_sgn: p.eps_sgn,
+            g: p.g,
+        }
+    }
+}
+
+impl From<RobotParams> for FlatRobotParams {
+    fn from(p: RobotParams) -> Self {
+        let Geometry {
+            r_base,
+            r_platform,
+            l_arm,
+            l_rod,
+        } = p.geometry;
+        Self {
+            r_base,
+            r_platform,
+            l_arm,
+            l_rod,
+            m_arm: p.m_arm,
+            l_arm_com: p.l_arm_com,
+            i_arm: p.i_arm,
+            i_motor: p.i_motor,
+            m_rod: p.m_rod,
+            rod_lump_elbow: p.rod_lump_elbow,
+            m_platform: p.m_platform,
+            m_payload: p.m_payload,
+            fv: p.fv,
+            fc: p.fc,
+            eps_sgn: p.eps_sgn,
+            g: p.g,
+        }
+    }
 }
 
 impl Default for RobotParams {
     /// The defaults of docs/model.md 2.3.
     fn default() -> Self {
         Self {
-            r_base: 0.200,
-            r_platform: 0.045,
-            l_arm: 0.350,
-            l_rod: 0.750,
+            geometry: Geometry::default(),
             m_arm: 0.80,
             l_arm_com: 0.15,
             i_arm: 0.026,
@@ -132,18 +185,6 @@ pub enum ParamError {
         /// Upper bound (inclusive).
         max: f64,
     },
-    /// The geometry (`R_base`, `r_platform`, `l_arm`, `l_rod`) gives no robot: the trajectory start
-    /// [`TRAJECTORY_START`] is not an admissible (reachable, non-singular) platform position.
-    NoWorkspace {
-        /// Distance from a shoulder axis to its platform rod joint at the trajectory start (m).
-        distance: f64,
-        /// `l_arm` (m).
-        l_arm: f64,
-        /// `l_rod` (m).
-        l_rod: f64,
-        /// What the kinematics reported.
-        source: KinematicsError,
-    },
     /// The joint end stops enclose no angle: `q_min >= q_max` (see [`crate::EndStops`]).
     EmptyStopRange {
         /// `q_min` (rad).
@@ -161,7 +202,6 @@ impl ParamError {
             | ParamError::NotPositive { name, .. }
             | ParamError::Negative { name, .. }
             | ParamError::OutOfRange { name, .. } => name,
-            ParamError::NoWorkspace { .. } => "R_base, r_platform, l_arm, l_rod",
             ParamError::EmptyStopRange { .. } => "q_min, q_max",
         }
     }
@@ -188,35 +228,6 @@ impl fmt::Display for ParamError {
                 f,
                 "parameter {name} = {value:?} must lie in [{min:?}, {max:?}]"
             ),
-            ParamError::NoWorkspace {
-                distance,
-                l_arm,
-                l_rod,
-                source,
-            } => {
-                let [x, y, z] = TRAJECTORY_START;
-                write!(
-                    f,
-                    "geometry (R_base, r_platform, l_arm, l_rod) makes no robot: the trajectory \
-                     start ({x}, {y}, {z}) m is not an admissible platform position ({source})"
-                )?;
-                if *distance > l_arm + l_rod {
-                    write!(
-                        f,
-                        "; the rods are too short: shoulder-to-rod-joint distance {distance:.6} m > \
-                         l_arm + l_rod = {:.6} m",
-                        l_arm + l_rod
-                    )
-                } else if *distance < (l_rod - l_arm).abs() {
-                    write!(
-                        f,
-                        "; shoulder-to-rod-joint distance {distance:.6} m < |l_rod - l_arm| = {:.6} m",
-                        (l_rod - l_arm).abs()
-                    )
-                } else {
-                    Ok(())
-                }
-            }
             ParamError::EmptyStopRange { q_min, q_max } => write!(
                 f,
                 "parameters q_min = {q_min:?} rad and q_max = {q_max:?} rad: the joint end stops \
@@ -283,10 +294,10 @@ impl RobotParams {
 
     fn slot(&mut self, name: &str) -> Option<&mut f64> {
         Some(match name {
-            "R_base" => &mut self.r_base,
-            "r_platform" => &mut self.r_platform,
-            "l_arm" => &mut self.l_arm,
-            "l_rod" => &mut self.l_rod,
+            "R_base" => &mut self.geometry.r_base,
+            "r_platform" => &mut self.geometry.r_platform,
+            "l_arm" => &mut self.geometry.l_arm,
+            "l_rod" => &mut self.geometry.l_rod,
             "m_arm" => &mut self.m_arm,
             "l_arm_com" => &mut self.l_arm_com,
             "I_arm" => &mut self.i_arm,
@@ -335,13 +346,13 @@ impl RobotParams {
     /// Joint-side inertia of one actuated chain `I_L = I_motor + I_arm + m_elbow l_arm^2`
     /// (kg m^2), the paper's `I_L` (Eq. 2-3).
     pub fn i_l(&self) -> f64 {
-        self.i_motor + self.i_arm + self.m_elbow() * self.l_arm * self.l_arm
+        self.i_motor + self.i_arm + self.m_elbow() * self.geometry.l_arm * self.geometry.l_arm
     }
 
     /// Gravity moment coefficient of one arm, `m_arm l_arm_com + m_elbow l_arm` (kg m), so that
     /// `G_L,i = coefficient * g * cos q_i` (Eq. 6).
     pub fn arm_moment(&self) -> f64 {
-        self.m_arm * self.l_arm_com + self.m_elbow() * self.l_arm
+        self.m_arm * self.l_arm_com + self.m_elbow() * self.geometry.l_arm
     }
 
     /// Checks that the parameters describe a robot.
@@ -352,14 +363,11 @@ impl RobotParams {
     ///   `m_platform` strictly positive;
     /// * `m_payload`, `I_arm`, `I_motor`, `Fv`, `Fc`, `g` non-negative (no payload, a massless
     ///   rotor, no friction and zero gravity are ordinary test cases);
-    /// * `rod_lump_elbow` in [0, 1]; `eps_sgn` any finite value (`<= 0` is the pure sign);
-    /// * workspace: the geometry must admit the paper's trajectory start [`TRAJECTORY_START`]
-    ///   as a regular configuration, i.e. its inverse kinematics (elbow out) exists and is
-    ///   neither serially nor parallel singular by the docs/model.md 2.2 thresholds. Since regular
-    ///   configurations form an open set, a reachable neighbourhood of the start then exists.
-    ///   For each chain this needs `|l_rod - l_arm| < d < l_arm + l_rod` with `d` the distance
-    ///   from the shoulder to the rod joint at the start (0.6944 m with the defaults); rods too
-    ///   short to reach are the typical failure.
+    /// * `rod_lump_elbow` in [0, 1]; `eps_sgn` any finite value (`<= 0` is the pure sign).
+    ///
+    /// Whether the robot assembles at a given state, or reaches a given path, is a question of
+    /// that state or path, not of the parameters: the plant checks its initial state
+    /// ([`crate::Plant::check_state`]), the reference its path points.
     pub fn validate(&self) -> Result<(), ParamError> {
         let mut copy = *self;
         for name in Self::NAMES {
@@ -394,20 +402,6 @@ impl RobotParams {
                     max: 1.0,
                 });
             }
-        }
-        let kin = Kinematics::new(self);
-        let start = Vector3::from(TRAJECTORY_START);
-        if let Err(source) = kin.inverse_configuration(&start) {
-            // Chain 1 lies in the y = 0 plane; by symmetry of the start point on the z axis all
-            // three chains see the same distance.
-            let a = start.x + self.r_platform - self.r_base;
-            let distance = (a * a + start.z * start.z).sqrt();
-            return Err(ParamError::NoWorkspace {
-                distance,
-                l_arm: self.l_arm,
-                l_rod: self.l_rod,
-                source,
-            });
         }
         Ok(())
     }

@@ -16,7 +16,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::dynamics::{Dynamics, DynamicsError};
-use crate::kinematics::{Kinematics, KinematicsError};
+use crate::kinematics::{Geometry, Kinematics, KinematicsError};
 use crate::params::{ParamError, RobotParams};
 use crate::stops::EndStops;
 
@@ -90,6 +90,16 @@ pub enum PlantError {
         /// The kinematic reason.
         source: KinematicsError,
     },
+    /// The robot does not assemble at the initial state `q` (or only at a singularity): the
+    /// geometry and `q` admit no regular configuration.
+    NoAssembly {
+        /// Initial joint angles (rad).
+        q: [f64; 3],
+        /// The geometry.
+        geometry: Geometry,
+        /// The kinematic reason.
+        source: KinematicsError,
+    },
     /// The inertia matrix is not positive definite at `q`.
     SingularInertia {
         /// Joint angles (rad).
@@ -132,6 +142,16 @@ impl fmt::Display for PlantError {
                     "robot state left the workspace at q = {q:?} rad: {source}"
                 )
             }
+            PlantError::NoAssembly {
+                q,
+                geometry,
+                source,
+            } => write!(
+                f,
+                "the robot does not assemble at the initial state q = {q:?} rad with R_base = \
+                 {:?}, r_platform = {:?}, l_arm = {:?}, l_rod = {:?} m: {source}",
+                geometry.r_base, geometry.r_platform, geometry.l_arm, geometry.l_rod
+            ),
             PlantError::SingularInertia { q } => write!(
                 f,
                 "inertia matrix A(q) is not positive definite at q = {q:?} rad"
@@ -160,7 +180,9 @@ impl fmt::Display for PlantError {
 impl std::error::Error for PlantError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
-            PlantError::Kinematics { source, .. } => Some(source),
+            PlantError::Kinematics { source, .. } | PlantError::NoAssembly { source, .. } => {
+                Some(source)
+            }
             PlantError::Params(e) => Some(e),
             _ => None,
         }
@@ -261,7 +283,14 @@ impl Plant {
             state,
             h_max,
         };
-        plant.check_state(&plant.state)?;
+        plant.check_state(&plant.state).map_err(|e| match e {
+            PlantError::Kinematics { q, source } => PlantError::NoAssembly {
+                q,
+                geometry: plant.params.geometry,
+                source,
+            },
+            other => other,
+        })?;
         Ok(plant)
     }
 
@@ -270,7 +299,7 @@ impl Plant {
         params: &RobotParams,
         x: [f64; 3],
     ) -> Result<PlantState, KinematicsError> {
-        let q = Kinematics::new(params).inverse(&Vector3::from(x))?;
+        let q = Kinematics::new(&params.geometry).inverse(&Vector3::from(x))?;
         Ok(PlantState::at_rest([q.x, q.y, q.z]))
     }
 
@@ -289,7 +318,7 @@ impl Plant {
             return Err(PlantError::NonFinite { what: "qd" });
         }
         let q = Vector3::from(state.q);
-        Kinematics::new(&self.params)
+        Kinematics::new(&self.params.geometry)
             .configuration(&q)
             .map(|_| ())
             .map_err(|source| PlantError::Kinematics { q: state.q, source })
@@ -377,7 +406,7 @@ impl Plant {
     /// Platform centre `(x, y, z)` (m) by forward kinematics of the current state.
     pub fn platform_position(&self) -> Result<[f64; 3], PlantError> {
         let q = Vector3::from(self.state.q);
-        Kinematics::new(&self.params)
+        Kinematics::new(&self.params.geometry)
             .forward(&q)
             .map(|x| [x.x, x.y, x.z])
             .map_err(|source| PlantError::Kinematics {

@@ -269,7 +269,7 @@ fn parallel_singularity_is_detected() {
 #[test]
 fn trajectory_stays_well_inside_workspace() {
     // docs/model.md 2.2: joints -5..40 degrees, cond(J) <= 1.9 (measured max 1.90478, see README).
-    let kin = Kinematics::new(&RobotParams::default());
+    let kin = Kinematics::new(&RobotParams::default().geometry);
     let tr = PaperTrajectory::default();
     let (mut qmin, mut qmax, mut cmax) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
     for t in tr.sample_times(1e-3) {

@@ -1,6 +1,6 @@
 //! Parameter defaults, lumped quantities and validation messages.
 
-use delta::{ParamError, RobotParams};
+use delta::{Geometry, Kinematics, ParamError, RobotParams};
 
 #[test]
 fn defaults_are_the_model_table() {
@@ -101,31 +101,56 @@ fn validation_names_the_parameter() {
 }
 
 #[test]
-fn geometry_without_workspace_is_rejected() {
-    // rods too short to reach the trajectory start
-    let e = rejected("l_rod", 0.3);
-    let msg = e.to_string();
-    println!("{msg}");
-    assert!(matches!(e, ParamError::NoWorkspace { .. }));
-    assert!(msg.contains("l_rod") && msg.contains("too short"), "{msg}");
-    // arms too short as well
+fn validation_checks_the_numbers_not_the_workspace() {
+    // Rods too short to reach the paper's start point, rods so long that the start lies in the
+    // inner dead zone, short arms: all are robots; whether they assemble at a state is the
+    // plant's check of its initial state, whether they reach a path the reference's.
+    for (l_arm, l_rod) in [(0.35, 0.3), (0.35, 1.2), (0.1, 0.5)] {
+        let mut p = RobotParams::default();
+        p.geometry.l_arm = l_arm;
+        p.geometry.l_rod = l_rod;
+        assert!(p.validate().is_ok(), "l_arm = {l_arm}, l_rod = {l_rod}");
+    }
+    // a different robot is accepted
     let p = RobotParams {
-        l_arm: 0.1,
-        l_rod: 0.5,
-        ..RobotParams::default()
-    };
-    assert!(matches!(p.validate(), Err(ParamError::NoWorkspace { .. })));
-    // rods so long the start is inside the inner dead zone |l_rod - l_arm|
-    let e = rejected("l_rod", 1.2);
-    println!("{e}");
-    assert!(matches!(e, ParamError::NoWorkspace { .. }));
-    assert!(e.to_string().contains("|l_rod - l_arm|"));
-    // a different but valid robot is accepted
-    let p = RobotParams {
-        r_base: 0.15,
-        l_arm: 0.3,
-        l_rod: 0.8,
+        geometry: Geometry {
+            r_base: 0.15,
+            l_arm: 0.3,
+            l_rod: 0.8,
+            ..Geometry::default()
+        },
         ..RobotParams::default()
     };
     assert!(p.validate().is_ok());
+    // a non-positive length still is not
+    let e = rejected("l_rod", 0.0);
+    assert!(
+        matches!(e, ParamError::NotPositive { name: "l_rod", .. }),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_geometry_is_the_kinematics_one_and_serialises_flat() {
+    let p = RobotParams::default();
+    assert_eq!(p.geometry, Geometry::default());
+    assert_eq!(Kinematics::new(&p.geometry), Kinematics::default());
+    let mut q = p;
+    q.set("R_base", 0.25).unwrap();
+    assert_eq!(q.geometry.r_base, 0.25);
+    assert_eq!(q.get("R_base"), Some(0.25));
+    // The serde form keeps the sixteen names flat, in table order (stored FMU states read).
+    let json = serde_json::to_string(&p).unwrap();
+    let mut at = 0;
+    for name in RobotParams::NAMES {
+        let key = format!("\"{name}\":");
+        let found = json[at..].find(&key).map(|i| at + i);
+        assert!(found.is_some(), "{name} missing or out of order in {json}");
+        at = found.unwrap();
+    }
+    assert_eq!(serde_json::from_str::<RobotParams>(&json).unwrap(), p);
+    let flat = RobotParams::NAMES.map(|name| q.get(name).unwrap());
+    let bytes = postcard::to_allocvec(&q).unwrap();
+    assert_eq!(bytes, postcard::to_allocvec(&flat).unwrap());
+    assert_eq!(postcard::from_bytes::<RobotParams>(&bytes).unwrap(), q);
 }

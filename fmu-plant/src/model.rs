@@ -2,8 +2,8 @@
 //!
 //! - Before `fmi2ExitInitializationMode` the state is `(q0, qd0)` from the parameters; leaving
 //!   initialization validates the parameters (every reason names the parameter: non-positive
-//!   lengths or masses, rods too short to reach, ...) and the initial state (inside the
-//!   workspace, not singular), else `fmi2Error`.
+//!   lengths or masses, ...) and the initial state (the robot assembles there, not singular; a
+//!   geometry need not reach the paper's path), else `fmi2Error`.
 //! - Co-Simulation: `fmi2DoStep(t, h)` holds `tau` over the step and integrates with
 //!   `ceil(h / h_max)` RK4 sub-steps ([`delta::Plant::do_step`]); `h_max` is at least
 //!   [`delta::H_MAX_FLOOR`] and one step at most [`delta::MAX_SUB_STEPS`] sub-steps, so that

@@ -116,13 +116,13 @@ variables! {
         DerQd3 => der_qd("der(qd_3)", "qd_3")
             => (get |m| m.acceleration(2)),
         RBase => param("R_base", 0.200, "m", "base radius, centre to shoulder axis")
-            => (plant.params.r_base),
+            => (plant.params.geometry.r_base),
         RPlatform => param("r_platform", 0.045, "m", "platform radius, centre to rod joint")
-            => (plant.params.r_platform),
+            => (plant.params.geometry.r_platform),
         LArm => param("l_arm", 0.350, "m", "active arm length")
-            => (plant.params.l_arm),
+            => (plant.params.geometry.l_arm),
         LRod => param("l_rod", 0.750, "m", "passive rod length")
-            => (plant.params.l_rod),
+            => (plant.params.geometry.l_rod),
         MArm => param("m_arm", 0.80, "kg", "one active arm")
             => (plant.params.m_arm),
         LArmCom => param("l_arm_com", 0.15, "m", "arm centre of mass from the joint axis")

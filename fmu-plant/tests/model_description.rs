@@ -52,7 +52,7 @@ fn each_parameter_is_bound_to_its_own_value() {
     Vr::LRod.set(&mut model, 0.7).unwrap();
     Vr::KStop.set(&mut model, 7.0).unwrap();
     Vr::G.set(&mut model, 1.5).unwrap();
-    assert_eq!(model.plant().params.l_rod, 0.7);
+    assert_eq!(model.plant().params.geometry.l_rod, 0.7);
     assert_eq!(model.plant().stops.k_stop, 7.0);
     assert_eq!(model.plant().params.g, 1.5);
 }

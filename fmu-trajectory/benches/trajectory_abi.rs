@@ -53,7 +53,7 @@ fn trajectory_run(c: &mut Criterion) {
     // SAFETY: the instance is alive and not used afterwards.
     unsafe { fmi2_export::testing::free_component::<DeltaTrajectory>(inst) };
 
-    let kinematics = Kinematics::new(&RobotParams::default());
+    let kinematics = Kinematics::new(&RobotParams::default().geometry);
     let trajectory = PaperTrajectory::default();
     c.bench_function("trajectory 4 s run, direct calls (4001 samples)", |b| {
         b.iter(|| {

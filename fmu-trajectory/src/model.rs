@@ -5,8 +5,8 @@
 //!   `fmi2DoStep(t, h)`. Each is computed once per time and geometry, exactly as the master's
 //!   built-in reference computes it ([`PaperTrajectory::joint_reference`] with the
 //!   [`Kinematics`] of the geometry), so the two agree bit for bit.
-//! - Leaving initialization checks the geometry (finite, positive, the start point reachable);
-//!   every reason names the parameter, else `fmi2Error`.
+//! - Leaving initialization checks the geometry (finite, positive) and that it reaches the
+//!   path's start point; every reason names the parameter or the point, else `fmi2Error`.
 //! - Computed samples are kept by time for the current geometry (at most [`MEMO_CAPACITY`]),
 //!   also across `fmi2Reset`: a tuning runs the same trajectory thousands of times on one
 //!   instance, and the reference is a pure function of the geometry and the time.
@@ -16,7 +16,7 @@
 
 use std::collections::HashMap;
 
-use delta::{Kinematics, PaperTrajectory, ParamError, RobotParams};
+use delta::{Kinematics, PaperTrajectory, RobotParams};
 use fmi2_export::{Fmi2Model, ModelError, ModelInfo, ModelResult, VarSpec};
 use serde::{Deserialize, Serialize};
 
@@ -47,8 +47,8 @@ impl PartialEq for Memo {
 impl Memo {
     /// The reference at `t` for `params`, from the memo or computed (and kept).
     fn reference(&mut self, params: &RobotParams, t: f64) -> Result<Sample, String> {
-        let geometry =
-            [params.r_base, params.r_platform, params.l_arm, params.l_rod].map(f64::to_bits);
+        let g = &params.geometry;
+        let geometry = [g.r_base, g.r_platform, g.l_arm, g.l_rod].map(f64::to_bits);
         if geometry != self.geometry {
             self.geometry = geometry;
             self.samples.clear();
@@ -87,13 +87,14 @@ fn err(e: impl std::fmt::Display) -> ModelError {
 pub fn reference(params: &RobotParams, t: f64) -> Result<Sample, String> {
     let trajectory = PaperTrajectory::default();
     let x = trajectory.position(t);
+    let g = &params.geometry;
     let r = trajectory
-        .joint_reference(&Kinematics::new(params), t)
+        .joint_reference(&Kinematics::new(g), t)
         .map_err(|e| {
             format!(
                 "no joint reference at t = {t} s: the path point X = ({:?}, {:?}, {:?}) m cannot \
                  be reached with R_base = {:?}, r_platform = {:?}, l_arm = {:?}, l_rod = {:?} m ({e})",
-                x.x, x.y, x.z, params.r_base, params.r_platform, params.l_arm, params.l_rod
+                x.x, x.y, x.z, g.r_base, g.r_platform, g.l_arm, g.l_rod
             )
         })?;
     let s = [r.q.x, r.q.y, r.q.z, r.qd.x, r.qd.y, r.qd.z, x.x, x.y, x.z];
@@ -126,14 +127,10 @@ impl DeltaTrajectory {
         }
     }
 
-    /// Finite, positive lengths: the parameter checks of [`RobotParams::validate`]. Its
-    /// workspace check is at the nominal start point; the start point of this experiment is
-    /// checked by [`DeltaTrajectory::exit_initialization`] instead.
+    /// Finite, positive lengths ([`RobotParams::validate`]); whether the geometry reaches the
+    /// path is checked point by point, the start by [`DeltaTrajectory::exit_initialization`].
     fn check_geometry(&self) -> ModelResult {
-        match self.params.validate() {
-            Ok(()) | Err(ParamError::NoWorkspace { .. }) => Ok(()),
-            Err(e) => Err(err(e)),
-        }
+        self.params.validate().map_err(err)
     }
 }
 

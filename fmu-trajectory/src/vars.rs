@@ -56,12 +56,12 @@ variables! {
         ZRef => platform("z_ref", "desired platform z: -0.025 sin(2 pi t) - 0.6769")
             => (get |m| Ok(m.sample()?[8])),
         RBase => length("R_base", 0.200, "base radius the reference is inverted for, centre to shoulder axis")
-            => (params.r_base),
+            => (params.geometry.r_base),
         RPlatform => length("r_platform", 0.045, "platform radius the reference is inverted for")
-            => (params.r_platform),
+            => (params.geometry.r_platform),
         LArm => length("l_arm", 0.350, "active arm length the reference is inverted for")
-            => (params.l_arm),
+            => (params.geometry.l_arm),
         LRod => length("l_rod", 0.750, "passive rod length the reference is inverted for")
-            => (params.l_rod),
+            => (params.geometry.l_rod),
     }
 }

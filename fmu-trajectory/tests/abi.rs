@@ -2,7 +2,7 @@
 //! computation the master's built-in reference makes), and its refusals of bad geometry.
 
 use delta::nalgebra::Vector3;
-use delta::{Kinematics, PaperTrajectory, RobotParams};
+use delta::{Geometry, Kinematics, PaperTrajectory, RobotParams};
 use delta_trajectory::DeltaTrajectory;
 use delta_trajectory::vars::Vr;
 use fmi2_export::testing::InProcess;
@@ -28,9 +28,9 @@ const GEOMETRY: [u32; 4] = [
 const H: f64 = 1e-3;
 
 /// The reference at `t` as the master computes it (`master::reference::samples`), plus X(t).
-fn expected(params: &RobotParams, t: f64) -> [f64; 9] {
+fn expected(geometry: &Geometry, t: f64) -> [f64; 9] {
     let traj = PaperTrajectory::default();
-    let r = traj.joint_reference(&Kinematics::new(params), t).unwrap();
+    let r = traj.joint_reference(&Kinematics::new(geometry), t).unwrap();
     let x = traj.position(t);
     [r.q.x, r.q.y, r.q.z, r.qd.x, r.qd.y, r.qd.z, x.x, x.y, x.z]
 }
@@ -49,7 +49,7 @@ fn instance() -> InProcess<DeltaTrajectory> {
 
 #[test]
 fn outputs_in_and_after_initialization_are_the_reference_at_the_start_time() {
-    let nominal = RobotParams::default();
+    let nominal = Geometry::default();
     for t0 in [0.0, 0.5, 2.75] {
         let mut fmu = instance();
         assert_eq!(fmu.setup_experiment(t0), Fmi2Status::Ok);
@@ -77,7 +77,7 @@ fn outputs_in_and_after_initialization_are_the_reference_at_the_start_time() {
 
 #[test]
 fn one_millisecond_steps_give_the_reference_at_t_plus_h_bit_for_bit() {
-    let nominal = RobotParams::default();
+    let nominal = Geometry::default();
     let mut fmu = instance();
     assert_eq!(fmu.initialize(), Fmi2Status::Ok);
     let mut previous = outputs(&mut fmu);
@@ -98,7 +98,7 @@ fn one_millisecond_steps_give_the_reference_at_t_plus_h_bit_for_bit() {
 
 #[test]
 fn variable_steps_give_the_reference_at_t_plus_h_bit_for_bit() {
-    let nominal = RobotParams::default();
+    let nominal = Geometry::default();
     let mut fmu = instance();
     assert_eq!(fmu.setup_experiment(0.25), Fmi2Status::Ok);
     assert_eq!(fmu.enter_initialization_mode(), Fmi2Status::Ok);
@@ -118,20 +118,28 @@ fn variable_steps_give_the_reference_at_t_plus_h_bit_for_bit() {
 #[test]
 fn another_geometry_gives_its_own_inverse_kinematics() {
     let other = RobotParams {
-        r_base: 0.18,
-        r_platform: 0.05,
-        l_arm: 0.32,
-        l_rod: 0.80,
+        geometry: Geometry {
+            r_base: 0.18,
+            r_platform: 0.05,
+            l_arm: 0.32,
+            l_rod: 0.80,
+        },
         ..RobotParams::default()
     };
-    let g = [other.r_base, other.r_platform, other.l_arm, other.l_rod];
+    let Geometry {
+        r_base,
+        r_platform,
+        l_arm,
+        l_rod,
+    } = other.geometry;
+    let g = [r_base, r_platform, l_arm, l_rod];
     let mut fmu = instance();
     assert_eq!(fmu.setup_experiment(0.0), Fmi2Status::Ok);
     assert_eq!(fmu.set_real(&GEOMETRY, &g), Fmi2Status::Ok);
     assert_eq!(fmu.enter_initialization_mode(), Fmi2Status::Ok);
     assert_eq!(fmu.exit_initialization_mode(), Fmi2Status::Ok);
     assert_eq!(fmu.get_real(&GEOMETRY).unwrap(), g);
-    let kin = Kinematics::new(&other);
+    let kin = Kinematics::new(&other.geometry);
     let traj = PaperTrajectory::default();
     for k in 0..400 {
         let t = k as f64 * 1e-2;
@@ -144,8 +152,8 @@ fn another_geometry_gives_its_own_inverse_kinematics() {
         let y = outputs(&mut fmu);
         let q = kin.inverse(&traj.position(t + 1e-2)).unwrap();
         assert_eq!(bits(&y[..3]), bits(q.as_slice()), "at {}", t + 1e-2);
-        assert_eq!(bits(&y), bits(&expected(&other, t + 1e-2)));
-        let nominal = expected(&RobotParams::default(), t + 1e-2);
+        assert_eq!(bits(&y), bits(&expected(&other.geometry, t + 1e-2)));
+        let nominal = expected(&Geometry::default(), t + 1e-2);
         assert!((y[0] - nominal[0]).abs() > 1e-3, "q_ref_1 at {}", t + 1e-2);
         // The platform path does not depend on the geometry.
         assert_eq!(y[6..], nominal[6..]);
@@ -158,9 +166,9 @@ fn another_geometry_gives_its_own_inverse_kinematics() {
 #[test]
 fn a_geometry_that_cannot_reach_the_path_fails_the_step_naming_time_and_point() {
     // Short rods: the start point is reachable, a later point of the circle is not.
-    let short = RobotParams {
+    let short = Geometry {
         l_rod: 0.38,
-        ..RobotParams::default()
+        ..Geometry::default()
     };
     let kin = Kinematics::new(&short);
     let traj = PaperTrajectory::default();
@@ -247,7 +255,7 @@ fn outputs_cannot_be_set() {
 
 #[test]
 fn fmu_state_round_trip_restores_time_and_outputs() {
-    let nominal = RobotParams::default();
+    let nominal = Geometry::default();
     let mut fmu = instance();
     assert_eq!(fmu.initialize(), Fmi2Status::Ok);
     for k in 0..1000 {
@@ -316,7 +324,7 @@ fn runs_after_reset_serve_the_same_bits_and_a_new_geometry_its_own_reference() {
     // kept samples of the nominal one.
     assert_eq!(fmu.reset(), Fmi2Status::Ok);
     let other = run(&mut fmu, &longer, 500);
-    let params = RobotParams {
+    let params = Geometry {
         l_arm: longer[2],
         ..Default::default()
     };

@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 
 /// `[q_ref_1..3, qd_ref_1..3]` at `t_k = t0 + k h`, k = 0..=n, for the geometry of `params`.
 pub fn samples(params: &RobotParams, t0: f64, h: f64, n: usize) -> Result<Vec<[f64; 6]>> {
-    let kin = Kinematics::new(params);
+    let kin = Kinematics::new(&params.geometry);
     let traj = PaperTrajectory::default();
     (0..=n)
         .map(|k| {

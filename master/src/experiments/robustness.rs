@@ -124,8 +124,8 @@ pub fn scenarios(base: &SystemConfig) -> Vec<Scenario> {
     let p = delta::RobotParams::default();
     let fv = plant_value(base, "Fv", p.fv);
     let fc = plant_value(base, "Fc", p.fc);
-    let l_arm = plant_value(base, "l_arm", p.l_arm);
-    let l_rod = plant_value(base, "l_rod", p.l_rod);
+    let l_arm = plant_value(base, "l_arm", p.geometry.l_arm);
+    let l_rod = plant_value(base, "l_rod", p.geometry.l_rod);
     let mut out = vec![Scenario::new("nominal", "nominal", Vec::new())];
     for m in [0, 2, 3] {
         out.push(Scenario::new(
