@@ -1,0 +1,191 @@
+//! Getting and setting variable values: `fmi2Get/SetReal`, `Integer`, `Boolean`, `String`.
+
+use crate::instance::Failure;
+use crate::model::Fmi2Model;
+use crate::state::Function;
+use crate::types::*;
+use crate::vars::TypeKind;
+
+use super::boundary::*;
+
+macro_rules! getter {
+    ($(#[$doc:meta])* $fn_name:ident, $function:ident, $c_ty:ty, $kind:ident, |$inst:ident, $vr:ident| $get:expr) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// `vr` and `value` are null or hold `nvr` elements.
+        pub unsafe fn $fn_name<M: Fmi2Model>(
+            c: Fmi2Component,
+            vr: *const Fmi2ValueReference,
+            nvr: usize,
+            value: *mut $c_ty,
+        ) -> Fmi2Status {
+            // SAFETY: forwarded contract.
+            unsafe {
+                call::<M>(
+                    c,
+                    Function::$function,
+                    || format!("nvr={nvr}, vr={}", list(slice(vr, nvr, "vr").unwrap_or(&[]))),
+                    |$inst| {
+                        let vrs = slice(vr, nvr, "vr")?;
+                        let values = slice_mut(value, nvr, "value")?;
+                        for (&$vr, v) in vrs.iter().zip(values.iter_mut()) {
+                            let spec = $inst.variable($vr, TypeKind::$kind)?;
+                            *v = ($get).map_err(|e| {
+                                Failure::from(e).with_context(spec.name)
+                            })?;
+                        }
+                        Ok(Fmi2Status::Ok)
+                    },
+                )
+            }
+        }
+    };
+}
+
+impl Failure {
+    fn with_context(mut self, variable: &str) -> Self {
+        self.message = format!("variable \"{variable}\": {}", self.message);
+        self
+    }
+}
+
+getter!(
+    /// `fmi2GetReal`: every value returned is finite, else `fmi2Error` naming the variable.
+    get_real, GetReal, Fmi2Real, Real, |inst, vr| {
+        inst.model.get_real(vr).and_then(|x| {
+            if x.is_finite() {
+                Ok(x)
+            } else {
+                Err(crate::ModelError::error(format!("value {x:?} is not finite")))
+            }
+        })
+    }
+);
+getter!(
+    /// `fmi2GetInteger`.
+    get_integer, GetInteger, Fmi2Integer, Integer, |inst, vr| inst.model.get_integer(vr)
+);
+getter!(
+    /// `fmi2GetBoolean`.
+    get_boolean, GetBoolean, Fmi2Boolean, Boolean, |inst, vr| {
+        inst.model.get_boolean(vr).map(|b| if b { FMI2_TRUE } else { FMI2_FALSE })
+    }
+);
+
+/// `fmi2GetString`: these models have no String variables, so any value reference is an error.
+///
+/// # Safety
+/// `vr` and `value` are null or hold `nvr` elements.
+pub unsafe fn get_string<M: Fmi2Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2String,
+) -> Fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            Function::GetString,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let vrs = slice(vr, nvr, "vr")?;
+                let _ = slice_mut(value, nvr, "value")?;
+                for &r in vrs {
+                    inst.variable(r, TypeKind::String)?;
+                }
+                Ok(Fmi2Status::Ok)
+            },
+        )
+    }
+}
+
+macro_rules! setter {
+    ($(#[$doc:meta])* $fn_name:ident, $function:ident, $c_ty:ty, $kind:ident, |$inst:ident, $vr:ident, $v:ident| $set:expr) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// `vr` and `value` are null or hold `nvr` elements.
+        pub unsafe fn $fn_name<M: Fmi2Model>(
+            c: Fmi2Component,
+            vr: *const Fmi2ValueReference,
+            nvr: usize,
+            value: *const $c_ty,
+        ) -> Fmi2Status {
+            // SAFETY: forwarded contract.
+            unsafe {
+                call::<M>(
+                    c,
+                    Function::$function,
+                    || {
+                        format!(
+                            "nvr={nvr}, vr={}, value={}",
+                            list(slice(vr, nvr, "vr").unwrap_or(&[])),
+                            list(slice(value, nvr, "value").unwrap_or(&[]))
+                        )
+                    },
+                    |$inst| {
+                        let vrs = slice(vr, nvr, "vr")?;
+                        let values = slice(value, nvr, "value")?;
+                        for (&$vr, &$v) in vrs.iter().zip(values.iter()) {
+                            let spec = $inst.variable($vr, TypeKind::$kind)?;
+                            $inst.check_settable(spec)?;
+                            ($set).map_err(|e| Failure::from(e).with_context(spec.name))?;
+                        }
+                        Ok(Fmi2Status::Ok)
+                    },
+                )
+            }
+        }
+    };
+}
+
+setter!(
+    /// `fmi2SetReal`: NaN and infinite values are rejected with `fmi2Error` naming the variable.
+    set_real, SetReal, Fmi2Real, Real, |inst, vr, v| {
+        if v.is_finite() {
+            inst.model.set_real(vr, v)
+        } else {
+            Err(crate::ModelError::error(format!("value {v:?} is not finite")))
+        }
+    }
+);
+setter!(
+    /// `fmi2SetInteger`.
+    set_integer, SetInteger, Fmi2Integer, Integer, |inst, vr, v| inst.model.set_integer(vr, v)
+);
+setter!(
+    /// `fmi2SetBoolean`.
+    set_boolean, SetBoolean, Fmi2Boolean, Boolean, |inst, vr, v| {
+        inst.model.set_boolean(vr, v != FMI2_FALSE)
+    }
+);
+
+/// `fmi2SetString`: these models have no String variables.
+///
+/// # Safety
+/// `vr` and `value` are null or hold `nvr` elements.
+pub unsafe fn set_string<M: Fmi2Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2String,
+) -> Fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            Function::SetString,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let vrs = slice(vr, nvr, "vr")?;
+                let _ = slice(value, nvr, "value")?;
+                for &r in vrs {
+                    inst.variable(r, TypeKind::String)?;
+                }
+                Ok(Fmi2Status::Ok)
+            },
+        )
+    }
+}
