@@ -19,6 +19,21 @@ use master::paper_system::PAPER_SYSTEM;
 use master::{Error, Result, output};
 use std::sync::atomic::{AtomicBool, Ordering};
 
+/// `println!` that ends the process quietly when its reader has gone (`master ... | head`), as
+/// command-line tools do, instead of panicking on the broken pipe. Result files are written
+/// before anything is printed, so nothing is lost.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let mut out = std::io::stdout().lock();
+        if let Err(e) = writeln!(out, $($arg)*)
+            && e.kind() == std::io::ErrorKind::BrokenPipe
+        {
+            std::process::exit(0);
+        }
+    }};
+}
+
 /// FMI 2.0 co-simulation master for the PID-type IT2 fuzzy controller and the Delta robot
 /// (Lu & Liu 2016). Without --system it runs the paper's closed loop: the controller FMU
 /// (it2flc_controller.fmu) and the plant FMU (delta_robot.fmu), which it finds in the FMU
@@ -486,14 +501,16 @@ fn simulate(args: &SystemArgs, out: &Path) -> Result<bool> {
         );
     }
     if let Some(o) = objectives {
-        println!("f1 (ITAE)        = {:.6}", o.f1);
-        println!("f2 (mean |tau|)  = {:.6} N m", o.f2);
-        println!(
+        say!("f1 (ITAE)        = {:.6}", o.f1);
+        say!("f2 (mean |tau|)  = {:.6} N m", o.f2);
+        say!(
             "RMSE per joint   = {:.6e} {:.6e} {:.6e} rad",
-            o.rmse[0], o.rmse[1], o.rmse[2]
+            o.rmse[0],
+            o.rmse[1],
+            o.rmse[2]
         );
     }
-    println!(
+    say!(
         "wrote {} ({rows} rows) and {}",
         out.display(),
         json.display()
@@ -594,7 +611,7 @@ fn sweep_with_rule(
     };
     let r = master::experiments::sweep::run(e, &cfg, common)?;
     let best = r.best();
-    println!(
+    say!(
         "step 1 ({} rule): best alpha = {:.2}, Ku = {:.4}, Ku_crit = {}, summed RMSE = {:.6} rad \
          (paper: alpha 0.5, Ku 44){}",
         match ku_rule {
@@ -623,15 +640,17 @@ fn sweep_with_rule(
         margins.iter().copied().reduce(f64::min),
         margins.iter().copied().reduce(f64::max),
     ) {
-        println!(
+        say!(
             "  margin Ku_crit / Ku: {lo:.3} to {hi:.3} over {} alphas",
             margins.len()
         );
     }
     for p in r.points.iter().filter(|p| !p.ku_crit_found) {
-        println!(
+        say!(
             "  note: at alpha {:.2} no Ku_crit below {} (Ku = {:.1})",
-            p.alpha, cfg.scan_bounds.1, p.ku
+            p.alpha,
+            cfg.scan_bounds.1,
+            p.ku
         );
     }
     for p in r
@@ -639,13 +658,13 @@ fn sweep_with_rule(
         .iter()
         .filter(|p| ku_rule == KuRule::Search && p.ku_on_bound.is_some())
     {
-        println!(
+        say!(
             "  note: at alpha {:.2} the best Ku sits on the {} bound",
             p.alpha,
             p.ku_on_bound.as_deref().unwrap_or("?")
         );
     }
-    println!(
+    say!(
         "  {} closed loops in {:.1} s; wrote {}",
         r.evaluations(),
         r.wall_seconds,
@@ -660,7 +679,7 @@ fn saved_sweep(common: &Common) -> Option<SweepResult> {
 }
 
 fn print_tune(t: &TuneResult, common: &Common) {
-    println!(
+    say!(
         "step 2 ({}): {} Pareto points from {} closed loops ({} stopped early, {} failed)",
         t.config.label,
         t.pareto.len(),
@@ -674,13 +693,18 @@ fn print_tune(t: &TuneResult, common: &Common) {
         ("compromise", t.compromise),
     ] {
         if let Some(p) = p {
-            println!(
+            say!(
                 "  {name:<10} Kp {:.4} Kd {:.4} Ki {:.4} Ka {:.4}: f1 {:.4}, f2 {:.4}",
-                p.kp, p.kd, p.ki, p.ka, p.f1, p.f2
+                p.kp,
+                p.kd,
+                p.ki,
+                p.ka,
+                p.f1,
+                p.f2
             );
         }
     }
-    println!(
+    say!(
         "  wrote {}",
         common
             .path(&format!("{}_pareto.csv", t.config.label))
@@ -829,7 +853,7 @@ fn evaluate(
     let rows = batch::evaluate(&fitness, &xs, slice, common)?;
     batch::write_results(out, &rows)?;
     let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
-    println!(
+    say!(
         "evaluate: slice {slice}, rows {:?} of {}: {} candidates x {} closed loops in {:.2} s \
          ({} ok, {} stopped early, {} failed); wrote {}",
         slice.rows(xs.len()),
@@ -867,13 +891,13 @@ fn ask(e: &Evaluators, nsga: &NsgaTellArgs, p: &ProblemArgs, common: &Common) ->
             generation,
             count,
             path,
-        } => println!(
+        } => say!(
             "ask: generation {generation} of {}: {count} candidates in {}",
             nsga.generations,
             path.display()
         ),
         Asked::Finished(t) => {
-            println!(
+            say!(
                 "ask: finished ({} generations); the final front is written as `tune` writes it",
                 nsga.generations
             );
@@ -887,7 +911,7 @@ fn ask(e: &Evaluators, nsga: &NsgaTellArgs, p: &ProblemArgs, common: &Common) ->
 fn tell(state: &Path, results: &[PathBuf]) -> Result<bool> {
     let generation = master::experiments::asktell::tell(state, results)?;
     let s = master::experiments::asktell::load(state)?;
-    println!(
+    say!(
         "tell: generation {generation} of {} done ({} evaluations); next: master ask --state {}",
         s.generations,
         s.checkpoint.state.evaluations,
@@ -911,7 +935,7 @@ fn baseline(
         ..Default::default()
     };
     let pid = master::experiments::baseline::pid(&e.0, &cfg, common)?;
-    println!(
+    say!(
         "baseline PID (PSO on f1): Kp {:.3} Ki {:.3} Kd {:.4}: f1 {:.4}, f2 {:.4}{}",
         pid.gains[0],
         pid.gains[1],
@@ -966,7 +990,7 @@ fn robustness_study(
     let base = e.0.system().config();
     let scenarios = robustness::select(&robustness::scenarios(base), ids)?;
     let r = robustness::run(base, controllers, &scenarios, common)?;
-    println!(
+    say!(
         "robustness: {} controllers x {} scenarios, {} runs failed",
         r.controllers.len(),
         r.scenarios.len(),
@@ -974,7 +998,7 @@ fn robustness_study(
     );
     for d in &r.degradation {
         let show = |v: Option<f64>| v.map_or("unbounded".to_string(), |v| format!("{v:.3}"));
-        println!(
+        say!(
             "  {:<22} median f1 ratio {}, worst {} ({} of {} perturbed scenarios failed)",
             d.controller,
             show(d.median_ratio),
@@ -983,8 +1007,8 @@ fn robustness_study(
             d.scenarios
         );
     }
-    println!("  verdict: {}", r.verdict);
-    println!("  wrote {}", common.path("robustness.csv").display());
+    say!("  verdict: {}", r.verdict);
+    say!("  wrote {}", common.path("robustness.csv").display());
     Ok(r)
 }
 
@@ -1061,7 +1085,7 @@ fn paper(
             wall_seconds: wall,
         },
     )?;
-    println!(
+    say!(
         "paper: done in {wall:.1} s; see {}",
         common.path("report.md").display()
     );
@@ -1076,16 +1100,17 @@ fn bench_tuning(args: &SystemArgs, candidates: usize) -> Result<bool> {
     // saving where many candidates violate f1 <= 10 (a weak Ku).
     for ku in [44.0, 4.0] {
         let b = master::bench::tuning(Arc::clone(&system), candidates.max(2), 0.5, ku)?;
-        println!(
+        say!(
             "tuning evaluations (alpha 0.5, Ku {ku}, {} candidates over the SPEC box):",
             b.candidates
         );
-        println!("  1 thread:  {:.1} evaluations/s", b.evals_per_second_1);
-        println!(
+        say!("  1 thread:  {:.1} evaluations/s", b.evals_per_second_1);
+        say!(
             "  2 threads: {:.1} evaluations/s (scaling {:.2})",
-            b.evals_per_second_2, b.scaling
+            b.evals_per_second_2,
+            b.scaling
         );
-        println!(
+        say!(
             "  early stop at running ITAE > 10: {:.3} s vs {:.3} s without ({:.1} % saved; {} of {} runs stopped; {} vs {} steps)",
             b.with_early_stop,
             b.without_early_stop,
@@ -1104,21 +1129,21 @@ fn bench(args: &SystemArgs, repeats: usize) -> Result<bool> {
     let system_size = config.fmu.len();
     let system = Arc::new(System::new(config)?);
     let b = master::bench::closed_loop(system, repeats.max(1))?;
-    println!(
+    say!(
         "closed loop, 4,000 steps, {} repetitions each, interleaved:",
         b.repeats
     );
-    println!(
+    say!(
         "  through FMI ({} FMUs, rust-fmi import): median {:.3} ms",
         system_size,
         b.fmi_median * 1e3
     );
-    println!(
+    say!(
         "  direct library calls:                  median {:.3} ms",
         b.direct_median * 1e3
     );
-    println!("  ratio FMI / direct:                    {:.3}", b.ratio);
-    println!(
+    say!("  ratio FMI / direct:                    {:.3}", b.ratio);
+    say!(
         "  closed loops per second on one core:   {:.1}",
         b.fmi_loops_per_second
     );
@@ -1146,7 +1171,7 @@ fn reference(out: &Path, step: f64, stop_time: f64) -> Result<()> {
         data.extend_from_slice(r);
     }
     output::write_csv(out, &columns, &data)?;
-    println!("wrote {} ({} rows)", out.display(), n + 1);
+    say!("wrote {} ({} rows)", out.display(), n + 1);
     Ok(())
 }
 
@@ -1157,9 +1182,9 @@ fn export_ssp(args: &SystemArgs, out: &Path) -> Result<bool> {
     let config = load_system(args)?;
     let e = cosim::ssp::export(&config, out)?;
     for (to, from, value) in &e.parameter_values {
-        println!("{to} = {value:?} (the value of {from} at the start time)");
+        say!("{to} = {value:?} (the value of {from} at the start time)");
     }
-    println!(
+    say!(
         "wrote {} ({} components, {} connections)",
         e.path.display(),
         e.components,
@@ -1267,14 +1292,14 @@ fn main() -> ExitCode {
             paper(e, nsga, *alpha_step, *pid_swarm, *pid_iterations, c)
         }),
         Command::System => {
-            print!("{PAPER_SYSTEM}");
+            say!("{}", PAPER_SYSTEM.trim_end_matches('\n'));
             Ok(true)
         }
         Command::ExportSsp { system, out } => export_ssp(system, out),
         Command::Worker => master::isolate::worker_main().map(|()| true),
         Command::Pack { fmu_dir: dir } => pack_all(&fmu_dir(dir)).map(|paths| {
             for p in paths {
-                println!("{}", p.display());
+                say!("{}", p.display());
             }
             true
         }),

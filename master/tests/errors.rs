@@ -327,3 +327,20 @@ fn non_finite_values_are_refused_before_anything_runs() {
         "{e}"
     );
 }
+
+#[test]
+fn a_closed_stdout_ends_the_master_quietly() {
+    // `master system | head -1`: the reader goes away after one line; the master stops without
+    // a panic message and with success, as command-line tools do.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_master"))
+        .arg("system")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{:?}: {stderr}", out.status);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
