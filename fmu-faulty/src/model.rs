@@ -53,15 +53,15 @@ impl Fault {
 /// The faulty FMU's model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Faulty {
-    u: f64,
-    fault: Fault,
-    fault_step: i32,
-    threshold: f64,
-    sleep_seconds: f64,
+    pub(crate) u: f64,
+    pub(crate) fault: Fault,
+    pub(crate) fault_step: i32,
+    pub(crate) threshold: f64,
+    pub(crate) sleep_seconds: f64,
     /// `fmi2DoStep` calls since initialization.
     steps: i64,
     /// The NaN fault has fired.
-    nan: bool,
+    pub(crate) nan: bool,
 }
 
 fn err(message: impl Into<String>) -> ModelError {
@@ -96,45 +96,20 @@ impl Fmi2Model for Faulty {
         }
     }
 
-    fn get_real(&mut self, r: u32) -> ModelResult<f64> {
-        match Vr::from_vr(r) {
-            Some(Vr::U) => Ok(self.u),
-            Some(Vr::Y) if self.nan => Ok(f64::NAN),
-            Some(Vr::Y) => Ok(self.u),
-            Some(Vr::Threshold) => Ok(self.threshold),
-            Some(Vr::SleepSeconds) => Ok(self.sleep_seconds),
-            _ => Err(err(format!("no Real variable with value reference {r}"))),
-        }
+    fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
+        Vr::get_vr(self, vr)
     }
 
-    fn set_real(&mut self, r: u32, x: f64) -> ModelResult {
-        match Vr::from_vr(r) {
-            Some(Vr::U) => self.u = x,
-            Some(Vr::Threshold) => self.threshold = x,
-            Some(Vr::SleepSeconds) => self.sleep_seconds = x,
-            _ => return Err(err(format!("value reference {r} cannot be set"))),
-        }
-        Ok(())
+    fn set_real(&mut self, vr: u32, value: f64) -> ModelResult {
+        Vr::set_vr(self, vr, value)
     }
 
-    fn get_integer(&mut self, r: u32) -> ModelResult<i32> {
-        match Vr::from_vr(r) {
-            Some(Vr::FaultKind) => Ok(self.fault.code()),
-            Some(Vr::FaultStep) => Ok(self.fault_step),
-            _ => Err(err(format!("no Integer variable with value reference {r}"))),
-        }
+    fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
+        Vr::get_vr(self, vr)
     }
 
-    fn set_integer(&mut self, r: u32, x: i32) -> ModelResult {
-        match Vr::from_vr(r) {
-            Some(Vr::FaultKind) => {
-                self.fault = Fault::from_code(x)
-                    .ok_or_else(|| err(format!("fault = {x}: not one of 0..=6")))?;
-            }
-            Some(Vr::FaultStep) => self.fault_step = x,
-            _ => return Err(err(format!("value reference {r} cannot be set"))),
-        }
-        Ok(())
+    fn set_integer(&mut self, vr: u32, value: i32) -> ModelResult {
+        Vr::set_vr(self, vr, value)
     }
 
     fn exit_initialization(&mut self) -> ModelResult {
