@@ -9,17 +9,7 @@ use std::process::Command;
 use master::experiments::batch::{self, ResultRow};
 
 fn run(args: &[&str], out: &Path) -> String {
-    let output = common::master_command(args, out)
-        .arg("--quiet")
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
-    assert!(
-        output.status.success(),
-        "master {args:?} failed:\n{stdout}\n{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    stdout
+    common::run_master(args, out)
 }
 
 /// The evaluated initial population of a `tune --pop 10 --gen 1`: (x, f, g, cv) per point.

@@ -13,17 +13,7 @@ use master::experiments::sweep::{self, KuRule, SweepResult};
 use master::experiments::{ControllerHandles, Evaluator};
 
 fn master(args: &[&str], out: &Path) -> String {
-    let output = common::master_command(args, out)
-        .arg("--quiet")
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
-    assert!(
-        output.status.success(),
-        "master {args:?} failed:\n{stdout}\n{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    stdout
+    common::run_master(args, out)
 }
 
 fn load(out: &Path) -> SweepResult {

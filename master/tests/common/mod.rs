@@ -39,3 +39,15 @@ pub fn master_command(args: &[&str], out: &Path) -> Command {
         .arg(out);
     command
 }
+
+/// Runs `master ARGS --quiet` (see [`master_command`]), asserting success; returns stdout.
+pub fn run_master(args: &[&str], out: &Path) -> String {
+    let output = master_command(args, out).arg("--quiet").output().unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+    assert!(
+        output.status.success(),
+        "master {args:?} failed:\n{stdout}\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    stdout
+}
