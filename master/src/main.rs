@@ -305,7 +305,7 @@ enum Command {
         #[arg(long, default_value = "run.csv")]
         out: PathBuf,
     },
-    /// Write the reference trajectory (SPEC 3): time, q_ref_1..3, qd_ref_1..3.
+    /// Write the reference trajectory (docs/model.md 3.1): time, q_ref_1..3, qd_ref_1..3.
     Reference {
         /// Output CSV.
         #[arg(long, default_value = "reference.csv")]
@@ -1101,7 +1101,7 @@ fn bench_tuning(args: &SystemArgs, candidates: usize) -> Result<bool> {
     for ku in [44.0, 4.0] {
         let b = master::bench::tuning(Arc::clone(&system), candidates.max(2), 0.5, ku)?;
         say!(
-            "tuning evaluations (alpha 0.5, Ku {ku}, {} candidates over the SPEC box):",
+            "tuning evaluations (alpha 0.5, Ku {ku}, {} candidates over the box of docs/model.md 3.4):",
             b.candidates
         );
         say!("  1 thread:  {:.1} evaluations/s", b.evals_per_second_1);
