@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use crate::direct::DirectLoop;
 use crate::error::{Error, Result};
+use crate::report::median;
 use cosim::runner::{Runner, StepControl, System};
 
 /// Medians of one benchmark run.
@@ -22,16 +23,6 @@ pub struct LoopBench {
     pub ratio: f64,
     /// Closed loops per second through FMI on one core.
     pub fmi_loops_per_second: f64,
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
 }
 
 /// Runs `repeats` FMI and direct loops alternately (after one warm-up run of each).

@@ -18,6 +18,7 @@ use super::tune::TuneResult;
 use super::{Common, ControllerHandles, Evaluator};
 use crate::error::{Error, Result};
 use crate::output;
+use crate::report::median;
 use crate::report::plot::grouped_bars_svg;
 use cosim::runner::System;
 use cosim::system::{Algorithm, Override, SystemConfig};
@@ -345,20 +346,6 @@ fn failed(controller: &str, scenario: &str, why: String) -> Row {
         f2: None,
         max_abs_error: None,
         f1_ratio: None,
-    }
-}
-
-/// The median of `v` (`f64::INFINITY` for unbounded entries).
-fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
     }
 }
 

@@ -1,2 +1,16 @@
 //! Figures: minimal SVG plots (no plotting dependency).
 pub mod plot;
+
+/// The median of `v` (NaN when `v` is empty), as the reports and benchmarks print it.
+pub fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}

@@ -71,6 +71,24 @@ fn esc(s: &str) -> String {
 }
 
 /// "Nice" tick positions covering [lo, hi].
+/// The opening of every figure: the `<svg>` element, a white background and the title centred
+/// over a plot area `pw` wide.
+fn svg_start(title: &str, pw: f64) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" viewBox=\"0 0 {W} {H}\" font-family=\"sans-serif\" font-size=\"12\">"
+    );
+    let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
+    let _ = writeln!(
+        s,
+        "<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">{}</text>",
+        LEFT + pw / 2.0,
+        esc(title)
+    );
+    s
+}
+
 fn ticks(lo: f64, hi: f64) -> Vec<f64> {
     let span = (hi - lo).abs().max(1e-300);
     let raw = span / 6.0;
@@ -131,18 +149,7 @@ impl Plot {
         let ph = H - TOP - BOTTOM;
         let sx = |x: f64| LEFT + (x - x0) / (x1 - x0) * pw;
         let sy = |y: f64| TOP + ph - (y - y0) / (y1 - y0) * ph;
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" viewBox=\"0 0 {W} {H}\" font-family=\"sans-serif\" font-size=\"12\">"
-        );
-        let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
-        let _ = writeln!(
-            s,
-            "<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">{}</text>",
-            LEFT + pw / 2.0,
-            esc(&self.title)
-        );
+        let mut s = svg_start(&self.title, pw);
         let _ = writeln!(
             s,
             "<rect x=\"{LEFT}\" y=\"{TOP}\" width=\"{pw}\" height=\"{ph}\" fill=\"none\" stroke=\"black\"/>"
@@ -259,18 +266,7 @@ pub fn heatmap_svg(
         };
         format!("rgb({},{},{})", r as u8, g as u8, b as u8)
     };
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" viewBox=\"0 0 {W} {H}\" font-family=\"sans-serif\" font-size=\"12\">"
-    );
-    let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
-    let _ = writeln!(
-        s,
-        "<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">{}</text>",
-        LEFT + pw / 2.0,
-        esc(title)
-    );
+    let mut s = svg_start(title, pw);
     let (nx, ny) = (x.len().max(1), y.len().max(1));
     let (cw, ch) = (pw / nx as f64, ph / ny as f64);
     for (i, row) in z.iter().enumerate() {
@@ -398,18 +394,7 @@ pub fn grouped_bars_svg(
     let n_grp = groups.len().max(1) as f64;
     let cw = pw / n_cat;
     let bw = 0.8 * cw / n_grp;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" viewBox=\"0 0 {W} {H}\" font-family=\"sans-serif\" font-size=\"12\">"
-    );
-    let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
-    let _ = writeln!(
-        s,
-        "<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">{}</text>",
-        LEFT + pw / 2.0,
-        esc(title)
-    );
+    let mut s = svg_start(title, pw);
     for t in ticks(y0, y1) {
         let y = TOP + ph - (t - y0) / (y1 - y0) * ph;
         let _ = writeln!(
