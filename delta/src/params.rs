@@ -272,26 +272,6 @@ impl RobotParams {
         "g",
     ];
 
-    /// Units of [`RobotParams::NAMES`], same order (FMI unit spelling).
-    pub const UNITS: [&'static str; 16] = [
-        "m",
-        "m",
-        "m",
-        "m",
-        "kg",
-        "m",
-        "kg.m2",
-        "kg.m2",
-        "kg",
-        "1",
-        "kg",
-        "kg",
-        "N.m.s/rad",
-        "N.m",
-        "rad/s",
-        "m/s2",
-    ];
-
     fn slot(&mut self, name: &str) -> Option<&mut f64> {
         Some(match name {
             "R_base" => &mut self.geometry.r_base,

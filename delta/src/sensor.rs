@@ -136,12 +136,6 @@ pub struct SensorNoise {
 }
 
 impl SensorNoise {
-    /// The parameter names (plant FMU names), in table order.
-    pub const NAMES: [&'static str; 2] = ["q_noise", "qd_noise"];
-
-    /// Units of [`SensorNoise::NAMES`], same order (FMI unit spelling).
-    pub const UNITS: [&'static str; 2] = ["rad", "rad/s"];
-
     /// No noise: the readings are the state.
     pub const NONE: Self = Self {
         q_std: 0.0,

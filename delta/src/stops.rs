@@ -60,9 +60,6 @@ impl EndStops {
     /// The parameter names (plant FMU names), in table order.
     pub const NAMES: [&'static str; 4] = ["q_min", "q_max", "k_stop", "d_stop"];
 
-    /// Units of [`EndStops::NAMES`], same order (FMI unit spelling).
-    pub const UNITS: [&'static str; 4] = ["rad", "rad", "N.m/rad", "N.m.s/rad"];
-
     /// No stops: `k_stop = d_stop = 0` (the paper's model without any stop, which falls out of
     /// its workspace without torque). The range is the default one.
     pub const fn none() -> Self {

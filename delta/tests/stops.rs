@@ -19,8 +19,8 @@ fn defaults_are_minus_45_and_85_degrees() {
     assert!((s.q_min - (-45.0f64).to_radians()).abs() < 1e-15);
     assert!((s.q_max - 85.0f64.to_radians()).abs() < 1e-15);
     assert_eq!((s.k_stop, s.d_stop), (1e4, 50.0));
-    for (name, unit) in EndStops::NAMES.iter().zip(EndStops::UNITS) {
-        assert!(s.get(name).is_some(), "{name} {unit}");
+    for name in EndStops::NAMES {
+        assert!(s.get(name).is_some(), "{name}");
     }
     assert!(s.validate().is_ok());
     assert_eq!(Plant::default().stops, s);
