@@ -57,8 +57,10 @@ if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
 fi
 
 cd "$ROOT/fuzz"
+# One build folder per sanitizer, so campaigns with both can run side by side.
+BUILD=(-O -s "$SANITIZER" --target-dir "$ROOT/fuzz/target/$SANITIZER")
 echo "== fuzz: build (nightly, sanitizer $SANITIZER, optimized)"
-cargo +nightly fuzz build -O -s "$SANITIZER"
+cargo +nightly fuzz build "${BUILD[@]}"
 
 WORK="$(mktemp -d)"
 trap 'rm -rf "$WORK"' EXIT
@@ -70,7 +72,7 @@ fuzz_one() {
     echo "== fuzz: $target for $LIMIT_TEXT"
     start=$(date +%s)
     set +e
-    cargo +nightly fuzz run -O -s "$SANITIZER" "$target" "$scratch" "corpus/$target" -- \
+    cargo +nightly fuzz run "${BUILD[@]}" "$target" "$scratch" "corpus/$target" -- \
         "${LIMIT[@]}" -max_len=4096 -timeout=60 -rss_limit_mb=4096 \
         -print_final_stats=1 >"$log" 2>&1
     rc=$?
