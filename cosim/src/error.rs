@@ -81,3 +81,13 @@ impl Error {
         }
     }
 }
+
+/// A number in short form for messages: `1e-300`, `1e12`, `0.001`, `4` (the shortest text that
+/// reads back to the same value, in exponent form outside 1e-4 to 1e6).
+pub fn short(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}

@@ -89,7 +89,7 @@ impl FmuArchive {
                 peek.fmi_version
             )));
         }
-        let import: Fmi2Import = fmi::import::from_path(path)
+        let import: Fmi2Import = crate::unpack::unpack(path)
             .map_err(|e| fail(format!("cannot unpack or read the FMU: {e}")))?;
         let md = import.model_description();
         if md.co_simulation.is_none() {

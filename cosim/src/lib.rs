@@ -13,4 +13,5 @@ pub mod output;
 pub mod runner;
 pub mod ssp;
 pub mod system;
+pub mod unpack;
 pub use error::{Error, Result};

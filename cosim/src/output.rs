@@ -6,9 +6,11 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 
-/// Whether the process `pid` is alive on this machine (Linux: `/proc/<pid>` exists).
-fn process_alive(pid: u32) -> bool {
-    Path::new("/proc").join(pid.to_string()).exists()
+/// Whether the process `pid` is alive on this machine (Linux: `/proc/<pid>` exists). Where
+/// there is no `/proc`, every process counts as alive, so nothing of another process is removed.
+pub(crate) fn process_alive(pid: u32) -> bool {
+    let proc = Path::new("/proc");
+    !proc.join("self").exists() || proc.join(pid.to_string()).exists()
 }
 
 /// Removes the temporaries `.<name>.<pid>.tmp` that a killed writer of `<name>` left in `dir`

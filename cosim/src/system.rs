@@ -214,6 +214,11 @@ impl SystemConfig {
                 self.stop_time, self.start_time
             ));
         }
+        if !(self.step.is_nan() || self.stop_time.is_nan()) {
+            if let Err(why) = step_count(self.start_time, self.stop_time, self.step) {
+                return bad(why);
+            }
+        }
         if self.fmu.is_empty() {
             return bad("no [[fmu]] in the system".into());
         }
@@ -242,7 +247,7 @@ impl SystemConfig {
         Ok(())
     }
 
-    /// Number of communication steps.
+    /// Number of communication steps (checked by [`step_count`] when the system was read).
     pub fn n_steps(&self) -> usize {
         ((self.stop_time - self.start_time) / self.step).round() as usize
     }
@@ -298,6 +303,56 @@ impl SystemConfig {
         }
         self.check()
     }
+}
+
+/// The most communication steps one run may have. A run records every step in memory (8 bytes
+/// per recorded column, 1.6 GB for the paper loop's 20 columns at this limit), so a mistyped
+/// step or stop time is refused up front instead of running out of memory or time.
+pub const MAX_STEPS: usize = 10_000_000;
+
+/// The number of communication steps of `step` from `start` to `stop`: a whole number from 1 to
+/// [`MAX_STEPS`], else a message that says which condition failed. The run ends exactly at the
+/// stop time (the times are `start + k step`), so the interval must be a whole number of steps
+/// (to a relative 1e-9).
+pub fn step_count(start: f64, stop: f64, step: f64) -> std::result::Result<usize, String> {
+    use crate::error::short as g;
+    if !(step.is_finite() && step > 0.0) {
+        return Err(format!("step = {} must be positive", g(step)));
+    }
+    if !(start.is_finite() && stop.is_finite() && stop > start) {
+        return Err(format!(
+            "stop_time = {} must be after start_time = {}",
+            g(stop),
+            g(start)
+        ));
+    }
+    let steps = (stop - start) / step;
+    let span = format!("from {} to {} s", g(start), g(stop));
+    if steps < 0.5 {
+        return Err(format!(
+            "step = {} s is longer than the run {span}: not one communication step",
+            g(step)
+        ));
+    }
+    if steps > MAX_STEPS as f64 {
+        return Err(format!(
+            "{} communication steps of {} s {span}: more than the {MAX_STEPS} one run may have",
+            g(steps.round()),
+            g(step)
+        ));
+    }
+    let n = steps.round();
+    if (steps - n).abs() > 1e-9 * n {
+        return Err(format!(
+            "the run {span} is not a whole number of steps of {} s ({}); the nearest stop times \
+             are {} and {} s",
+            g(step),
+            g(steps),
+            g(start + steps.floor() * step),
+            g(start + steps.ceil() * step)
+        ));
+    }
+    Ok(n as usize)
 }
 
 fn parse_value(s: &str) -> toml::Value {

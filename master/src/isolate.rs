@@ -523,7 +523,7 @@ struct Worker {
 impl Drop for Worker {
     fn drop(&mut self) {
         let _ = self.child.kill();
-        let _ = self.child.wait();
+        self.reap();
     }
 }
 
@@ -619,17 +619,25 @@ impl Worker {
             Ok(Ok(Some(reply))) => Ok(reply),
             Err(RecvTimeoutError::Timeout) => {
                 let _ = self.child.kill();
-                let _ = self.child.wait();
+                self.reap();
                 Err(Lost::Timeout)
             }
             Ok(Err(e)) => {
                 let _ = self.child.kill();
-                Err(Lost::Died(self.child.wait().ok(), e.to_string()))
+                Err(Lost::Died(self.reap(), e.to_string()))
             }
             Ok(Ok(None)) | Err(RecvTimeoutError::Disconnected) => {
-                Err(Lost::Died(self.child.wait().ok(), String::new()))
+                Err(Lost::Died(self.reap(), String::new()))
             }
         }
+    }
+
+    /// Waits for the ended (or killed) worker and removes the folder it unpacked FMUs into,
+    /// which a killed process cannot remove itself.
+    fn reap(&mut self) -> Option<ExitStatus> {
+        let status = self.child.wait().ok();
+        cosim::unpack::remove_folder_of(self.child.id());
+        status
     }
 
     fn stderr_lines(&self) -> Vec<String> {

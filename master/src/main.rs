@@ -29,6 +29,7 @@ macro_rules! say {
         if let Err(e) = writeln!(out, $($arg)*)
             && e.kind() == std::io::ErrorKind::BrokenPipe
         {
+            cosim::unpack::remove_this_process_folder();
             std::process::exit(0);
         }
     }};
@@ -573,6 +574,7 @@ fn with_pool(
     let flag = Arc::clone(&cancel);
     let _ = ctrlc::set_handler(move || {
         if flag.swap(true, Ordering::SeqCst) {
+            cosim::unpack::remove_this_process_folder();
             std::process::exit(130);
         }
         eprintln!("\nmaster: stopping after this generation (Ctrl-C again to quit at once)");
@@ -1151,13 +1153,8 @@ fn bench(args: &SystemArgs, repeats: usize) -> Result<bool> {
 }
 
 fn reference(out: &Path, step: f64, stop_time: f64) -> Result<()> {
-    if !(step > 0.0 && stop_time > 0.0) {
-        return Err(Error::config(
-            "reference",
-            "step and stop time must be positive",
-        ));
-    }
-    let n = (stop_time / step).round() as usize;
+    let n = cosim::system::step_count(0.0, stop_time, step)
+        .map_err(|why| Error::config("reference", why))?;
     let columns: Vec<String> = [
         "time", "q_ref_1", "q_ref_2", "q_ref_3", "qd_ref_1", "qd_ref_2", "qd_ref_3",
     ]
@@ -1304,6 +1301,8 @@ fn main() -> ExitCode {
             true
         }),
     };
+    // The FMUs unpacked for this command (thread-local runners are never dropped).
+    cosim::unpack::remove_this_process_folder();
     match result {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::FAILURE,

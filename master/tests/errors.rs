@@ -344,3 +344,61 @@ fn a_closed_stdout_ends_the_master_quietly() {
     assert!(out.status.success(), "{:?}: {stderr}", out.status);
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+/// A step or stop time that would give no step, a fraction of a step, or more steps than a run
+/// may have is refused up front, in short numbers, by every command that takes one; nothing is
+/// written.
+#[test]
+fn step_counts_out_of_bounds_are_refused_before_anything_runs() {
+    let dir = common::scratch("errors-steps");
+    for (args, expect) in [
+        (
+            vec!["simulate", "--set", "master.stop_time=1e12"],
+            "1e15 communication steps of 0.001 s from 0 to 1e12 s: more than the 10000000",
+        ),
+        (
+            vec!["simulate", "--set", "master.step=1e-300"],
+            "steps of 1e-300 s from 0 to 4 s: more than the 10000000",
+        ),
+        (
+            vec!["simulate", "--set", "master.step=10"],
+            "step = 10 s is longer than the run from 0 to 4 s",
+        ),
+        (
+            vec!["simulate", "--set", "master.step=0.0015"],
+            "not a whole number of steps of 0.0015 s (2666.6666666666665); the nearest stop \
+             times are 3.999 and 4.0005 s",
+        ),
+        (
+            vec!["export-ssp", "--set", "master.step=1e-300"],
+            "more than the 10000000",
+        ),
+        (
+            vec![
+                "evaluate",
+                "--set",
+                "master.step=2.5",
+                "--candidates",
+                "none.csv",
+            ],
+            "not a whole number of steps of 2.5 s",
+        ),
+        (
+            vec!["reference", "--step", "1e-300"],
+            "more than the 10000000",
+        ),
+    ] {
+        let out = dir.join("out.file");
+        let mut command = common::master_command(&args, &out);
+        if args[0] == "reference" {
+            // reference takes no --fmu-dir
+            command = std::process::Command::new(env!("CARGO_BIN_EXE_master"));
+            command.args(&args).arg("--out").arg(&out);
+        }
+        let run = command.output().unwrap();
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(!run.status.success(), "{args:?}");
+        assert!(stderr.contains(expect), "{args:?}: {stderr}");
+        assert!(!out.exists(), "{args:?}");
+    }
+}

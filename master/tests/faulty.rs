@@ -195,12 +195,16 @@ fn isolated_and_in_process_simulate_give_identical_csvs() {
     assert!(a == c, "the pass-through changes the run");
 }
 
-/// A small isolated tuning of the faulty loop; returns its summary.
+/// A small isolated tuning of the faulty loop; returns its summary. It runs with a temporary
+/// folder of its own, which must be empty at the end: the FMUs that the master and its workers
+/// (also those killed by a signal) unpacked are removed.
 fn tune(name: &str, parameters: &str, mode: &str) -> serde_json::Value {
     let dir = scratch(&format!("faulty-tune-{name}"));
     let system = faulty_system(&dir, parameters);
     let out = dir.join("out");
-    let o = master(
+    let tmp = dir.join("tmp");
+    std::fs::create_dir_all(&tmp).unwrap();
+    let o = common::master_command(
         &[
             "tune",
             "--system",
@@ -219,8 +223,19 @@ fn tune(name: &str, parameters: &str, mode: &str) -> serde_json::Value {
             "--quiet",
         ],
         &out,
-    );
+    )
+    .env("TMPDIR", &tmp)
+    .output()
+    .unwrap();
     assert!(o.status.success(), "{name}: {}", text(&o));
+    let left: Vec<_> = std::fs::read_dir(&tmp)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert!(
+        left.is_empty(),
+        "{name}: left in the temporary folder: {left:?}"
+    );
     let s = std::fs::read_to_string(out.join("it2_summary.json")).unwrap();
     serde_json::from_str(&s).unwrap()
 }
