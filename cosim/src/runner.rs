@@ -172,7 +172,15 @@ impl System {
         let mut record = Vec::new();
         for r in &config.record {
             record.push(source(&r.var, "recorded variable", &mut slot_of)?);
-            columns.push(r.column.clone().unwrap_or_else(|| r.var.clone()));
+            let column = r.column.clone().unwrap_or_else(|| r.var.clone());
+            if column == "time" || columns.contains(&column) {
+                return Err(bad(format!(
+                    "the recorded column \"{column}\" (of {}) is there twice (\"time\" is the \
+                     first column)",
+                    r.var
+                )));
+            }
+            columns.push(column);
         }
         let mut parameters = Vec::new();
         for (fi, f) in config.fmu.iter().enumerate() {

@@ -1009,6 +1009,7 @@ pub fn import(path: &Path) -> Result<SystemConfig> {
     // This crate's annotation: algorithm, record list, connections to parameters.
     let mut algorithm = Algorithm::GaussSeidel;
     let mut record = None;
+    let mut connected_parameters = Vec::new();
     for a in annotations(&root, COSIM_ANNOTATION) {
         let Some(master) = a.child(NS_COSIM, "Master") else {
             continue;
@@ -1036,10 +1037,18 @@ pub fn import(path: &Path) -> Result<SystemConfig> {
             let (te, tc) = split_var(&label, &what, to)?;
             find_connector(&what, fe, fc)?;
             find_connector(&what, te, tc)?;
+            connected_parameters.push((te.to_string(), tc.to_string()));
             connection.push(ConnectionConfig {
                 from: from.to_string(),
                 to: to.to_string(),
             });
+        }
+    }
+    // The export wrote a connected parameter's value at the start time, for tools that know no
+    // connection to a parameter; here the connection sets it.
+    for (element, connector) in &connected_parameters {
+        if let Some(c) = components.iter_mut().find(|c| &c.config.name == element) {
+            c.config.parameters.remove(connector);
         }
     }
     let record = record.unwrap_or_else(|| {

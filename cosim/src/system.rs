@@ -222,6 +222,20 @@ impl SystemConfig {
         if self.fmu.is_empty() {
             return bad("no [[fmu]] in the system".into());
         }
+        for c in &self.connection {
+            if let Some((fmu, var)) = c.to.split_once('.')
+                && self
+                    .fmu
+                    .iter()
+                    .any(|f| f.name == fmu && f.parameters.contains_key(var))
+            {
+                return bad(format!(
+                    "{} is given a value, but the connection {} -> {} sets it: remove the value \
+                     or the connection",
+                    c.to, c.from, c.to
+                ));
+            }
+        }
         for (i, f) in self.fmu.iter().enumerate() {
             if f.name == "master" || f.name.contains('.') || f.name.is_empty() {
                 return bad(format!(

@@ -155,7 +155,17 @@ pub fn for_system(system: &System) -> Result<Option<Isolation>> {
     if !isolate {
         return Ok(None);
     }
-    Isolation::new(system, p.run_timeout, foreign, p.verbose).map(Some)
+    Isolation::new(system, Some(run_timeout(&p)), foreign, p.verbose).map(Some)
+}
+
+/// The wall-clock limit of one isolated run when `--run-timeout` is not given: a hanging FMU
+/// fails its run after 10 minutes instead of stopping the command forever. A 4 s run of the
+/// paper's loop takes about 10 ms; give `--run-timeout` for longer runs.
+pub const DEFAULT_RUN_TIMEOUT: Duration = Duration::from_secs(600);
+
+/// The run timeout of an isolated run under `policy`.
+pub fn run_timeout(policy: &Policy) -> Duration {
+    policy.run_timeout.unwrap_or(DEFAULT_RUN_TIMEOUT)
 }
 
 // ---- the protocol -----------------------------------------------------------------------
@@ -729,6 +739,12 @@ static NEXT_ISOLATION: AtomicUsize = AtomicUsize::new(0);
 
 thread_local! {
     static WORKERS: RefCell<Vec<(usize, Worker)>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Stops the calling thread's worker processes (and removes what they unpacked). A thread
+/// pool's thread-locals are never dropped, so a command calls this on every thread at its end.
+pub fn stop_this_threads_workers() {
+    let _ = WORKERS.try_with(|w| w.borrow_mut().clear());
 }
 
 /// Runs the closed loops of one system in worker processes, one per calling thread.

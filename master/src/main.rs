@@ -19,6 +19,8 @@ use master::paper_system::PAPER_SYSTEM;
 use master::{Error, Result, output};
 use std::sync::atomic::{AtomicBool, Ordering};
 
+mod cli;
+
 /// `println!` that ends the process quietly when its reader has gone (`master ... | head`), as
 /// command-line tools do, instead of panicking on the broken pipe. Result files are written
 /// before anything is printed, so nothing is lost.
@@ -75,8 +77,8 @@ struct SystemArgs {
     #[arg(long, conflicts_with = "run_timeout")]
     in_process: bool,
     /// Wall-clock limit of one closed-loop run; a run past it is killed and fails. Implies
-    /// isolation.
-    #[arg(long, value_name = "SECONDS")]
+    /// isolation. Isolated runs without it have a limit of 600 s.
+    #[arg(long, value_name = "SECONDS", value_parser = cli::run_timeout)]
     run_timeout: Option<f64>,
 }
 
@@ -88,7 +90,7 @@ struct RunArgs {
     #[arg(long, default_value = "results")]
     out: PathBuf,
     /// Worker threads for parallel closed-loop evaluations (default: all cores).
-    #[arg(long)]
+    #[arg(long, value_parser = cli::threads)]
     threads: Option<usize>,
     /// No progress bars.
     #[arg(long)]
@@ -98,10 +100,10 @@ struct RunArgs {
 #[derive(Args, Clone)]
 struct NsgaArgs {
     /// NSGA-II population (paper: 200).
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = 200, value_parser = cli::count(2))]
     pop: usize,
     /// NSGA-II generations (paper: 200).
-    #[arg(long = "gen", default_value_t = 200)]
+    #[arg(long = "gen", default_value_t = 200, value_parser = cli::count(1))]
     generations: usize,
     /// Random seed (NSGA-II and PSO).
     #[arg(long, default_value_t = 1)]
@@ -129,10 +131,10 @@ struct RobustArgs {
 #[derive(Args, Clone)]
 struct ProblemArgs {
     /// Blurring degree (default: the paper's 0.5).
-    #[arg(long)]
+    #[arg(long, value_parser = cli::alpha)]
     alpha: Option<f64>,
     /// Output scaling factor (default: the paper's 44 at alpha 0.5).
-    #[arg(long)]
+    #[arg(long, value_parser = cli::positive)]
     ku: Option<f64>,
     /// Simulate every candidate to the end (no f1 early stop).
     #[arg(long)]
@@ -145,10 +147,10 @@ struct ProblemArgs {
 #[derive(Args, Clone)]
 struct NsgaTellArgs {
     /// NSGA-II population (paper: 200).
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = 200, value_parser = cli::count(2))]
     pop: usize,
     /// NSGA-II generations (paper: 200).
-    #[arg(long = "gen", default_value_t = 200)]
+    #[arg(long = "gen", default_value_t = 200, value_parser = cli::count(1))]
     generations: usize,
     /// Random seed.
     #[arg(long, default_value_t = 1)]
@@ -167,7 +169,7 @@ enum Command {
         #[command(flatten)]
         run: RunArgs,
         /// Step of alpha.
-        #[arg(long, default_value_t = 0.05)]
+        #[arg(long, default_value_t = 0.05, value_parser = cli::alpha_step)]
         alpha_step: f64,
         /// How Ku is chosen per alpha: `margin` (Ku_crit / 2) or `search` (the Ku minimising
         /// the summed RMSE in [1, 1000], the first reading; its margin Ku_crit / Ku is reported).
@@ -182,10 +184,10 @@ enum Command {
         #[command(flatten)]
         nsga: NsgaArgs,
         /// Blurring degree (default: the sweep's best in --out, else the paper's 0.5).
-        #[arg(long)]
+        #[arg(long, value_parser = cli::alpha)]
         alpha: Option<f64>,
         /// Output scaling factor (default: the sweep's Ku for alpha, else the paper's 44).
-        #[arg(long)]
+        #[arg(long, value_parser = cli::positive)]
         ku: Option<f64>,
         /// Continue an interrupted run from its checkpoint in --out (same settings).
         #[arg(long)]
@@ -211,7 +213,7 @@ enum Command {
         #[command(flatten)]
         problem: ProblemArgs,
         /// Worker threads (default: all cores).
-        #[arg(long)]
+        #[arg(long, value_parser = cli::threads)]
         threads: Option<usize>,
         /// No progress bar.
         #[arg(long)]
@@ -231,7 +233,7 @@ enum Command {
         #[command(flatten)]
         problem: ProblemArgs,
         /// Worker threads for the front's full runs at the end (default: all cores).
-        #[arg(long)]
+        #[arg(long, value_parser = cli::threads)]
         threads: Option<usize>,
         /// No progress bars.
         #[arg(long)]
@@ -254,13 +256,13 @@ enum Command {
         #[command(flatten)]
         nsga: NsgaArgs,
         /// PSO swarm size.
-        #[arg(long, default_value_t = 40)]
+        #[arg(long, default_value_t = 40, value_parser = cli::count(1))]
         pid_swarm: usize,
         /// PSO iterations.
-        #[arg(long, default_value_t = 100)]
+        #[arg(long, default_value_t = 100, value_parser = cli::count(1))]
         pid_iterations: usize,
         /// Ku of the type-1 FLC (default: the sweep's Ku at alpha = 0 in --out, else a 1-D search).
-        #[arg(long)]
+        #[arg(long, value_parser = cli::positive)]
         ku_type1: Option<f64>,
     },
     /// The robustness study (docs/model.md 3.7): the reported controllers (IT2 min f1, IT2
@@ -289,13 +291,13 @@ enum Command {
         #[command(flatten)]
         nsga: NsgaArgs,
         /// Step of alpha in the sweep.
-        #[arg(long, default_value_t = 0.05)]
+        #[arg(long, default_value_t = 0.05, value_parser = cli::alpha_step)]
         alpha_step: f64,
         /// PSO swarm size.
-        #[arg(long, default_value_t = 40)]
+        #[arg(long, default_value_t = 40, value_parser = cli::count(1))]
         pid_swarm: usize,
         /// PSO iterations.
-        #[arg(long, default_value_t = 100)]
+        #[arg(long, default_value_t = 100, value_parser = cli::count(1))]
         pid_iterations: usize,
     },
     /// Run one closed loop, write its CSV (time, q, qd, tau, U, x, y, z, q_ref) and print f1, f2.
@@ -312,10 +314,10 @@ enum Command {
         #[arg(long, default_value = "reference.csv")]
         out: PathBuf,
         /// Sample step (s).
-        #[arg(long, default_value_t = 1e-3)]
+        #[arg(long, default_value_t = 1e-3, value_parser = cli::positive)]
         step: f64,
         /// End time (s).
-        #[arg(long, default_value_t = 4.0)]
+        #[arg(long, default_value_t = 4.0, value_parser = cli::positive)]
         stop_time: f64,
     },
     /// Print the embedded system description (the paper's closed loop) as TOML.
@@ -336,11 +338,11 @@ enum Command {
         #[command(flatten)]
         system: SystemArgs,
         /// Repetitions of each loop.
-        #[arg(long, default_value_t = 21)]
+        #[arg(long, default_value_t = 21, value_parser = cli::count(1))]
         repeats: usize,
         /// Instead: tuning throughput, a batch of this many candidates on 1 and 2 threads, and
         /// with and without the f1 early stop.
-        #[arg(long, value_name = "CANDIDATES")]
+        #[arg(long, value_name = "CANDIDATES", value_parser = cli::count(1))]
         tuning: Option<usize>,
     },
     /// Serve closed-loop runs to a master over stdin/stdout (started by isolation).
@@ -493,13 +495,21 @@ fn simulate(args: &SystemArgs, out: &Path) -> Result<bool> {
     output::write_json(&json, &summary)?;
     if let Some(e) = &run.error {
         eprintln!("master: the run stopped: {e}");
-        eprintln!(
-            "master: {} rows up to t = {} kept in {} (marked incomplete in {})",
-            rows,
-            summary.stop_time_reached,
-            out.display(),
-            json.display()
-        );
+        if rows > 0 {
+            eprintln!(
+                "master: {} rows up to t = {} kept in {} (marked incomplete in {})",
+                rows,
+                summary.stop_time_reached,
+                out.display(),
+                json.display()
+            );
+        } else {
+            eprintln!(
+                "master: no row was recorded; {} has the header only (marked incomplete in {})",
+                out.display(),
+                json.display()
+            );
+        }
     }
     if let Some(o) = objectives {
         say!("f1 (ITAE)        = {:.6}", o.f1);
@@ -524,7 +534,9 @@ fn set_isolation(args: &SystemArgs) -> Result<()> {
     use master::isolate::{Mode, Policy};
     let run_timeout = match args.run_timeout {
         None => None,
-        Some(s) if s.is_finite() && s > 0.0 => Some(std::time::Duration::from_secs_f64(s)),
+        Some(s) if s.is_finite() && s > 0.0 && s <= cli::MAX_RUN_TIMEOUT => {
+            Some(std::time::Duration::from_secs_f64(s))
+        }
         Some(s) => {
             return Err(Error::config(
                 "--run-timeout",
@@ -592,7 +604,9 @@ fn with_pool(
     let pool = builder
         .build()
         .map_err(|e| Error::config("--threads", e.to_string()))?;
-    pool.install(|| f(&evaluators, &common))
+    let result = pool.install(|| f(&evaluators, &common));
+    pool.broadcast(|_| master::isolate::stop_this_threads_workers());
+    result
 }
 
 fn sweep(e: &Evaluator, alpha_step: f64, common: &Common) -> Result<SweepResult> {
@@ -680,7 +694,9 @@ fn saved_sweep(common: &Common) -> Option<SweepResult> {
     serde_json::from_str(&text).ok()
 }
 
-fn print_tune(t: &TuneResult, common: &Common) {
+/// Prints a tuning's outcome; an error when every closed loop failed (the summary, written,
+/// says why in `failure_reasons`): such a tuning has no result, whatever its files hold.
+fn print_tune(t: &TuneResult, common: &Common) -> Result<()> {
     say!(
         "step 2 ({}): {} Pareto points from {} closed loops ({} stopped early, {} failed)",
         t.config.label,
@@ -712,6 +728,20 @@ fn print_tune(t: &TuneResult, common: &Common) {
             .path(&format!("{}_pareto.csv", t.config.label))
             .display()
     );
+    if t.evaluations > 0 && t.failures == t.evaluations {
+        return Err(Error::config(
+            &t.config.label,
+            format!(
+                "every one of the {} closed loops failed, so the tuning has no result; why is in \
+                 failure_reasons of {}",
+                t.evaluations,
+                common
+                    .path(&format!("{}_summary.json", t.config.label))
+                    .display()
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn tune(
@@ -794,7 +824,7 @@ fn tune_with(
             master::experiments::tune::run_robust(&e.0, set, evaluator.early_stop_f1, &cfg, common)?
         }
     };
-    print_tune(&t, common);
+    print_tune(&t, common)?;
     Ok(t)
 }
 
@@ -903,7 +933,7 @@ fn ask(e: &Evaluators, nsga: &NsgaTellArgs, p: &ProblemArgs, common: &Common) ->
                 "ask: finished ({} generations); the final front is written as `tune` writes it",
                 nsga.generations
             );
-            print_tune(&t, common);
+            print_tune(&t, common)?;
         }
     }
     Ok(true)
@@ -978,7 +1008,7 @@ fn baseline(
     };
     let evaluator = if nsga.no_early_stop { &e.0 } else { &e.1 };
     let t = tune_run(evaluator, &cfg, common)?;
-    print_tune(&t, common);
+    print_tune(&t, common)?;
     Ok((pid, t))
 }
 
@@ -1056,7 +1086,7 @@ fn paper(
     };
     let evaluator = if nsga.no_early_stop { &e.0 } else { &e.1 };
     let t_paper = tune_run(evaluator, &cfg, common)?;
-    print_tune(&t_paper, common);
+    print_tune(&t_paper, common)?;
     if t_paper.cancelled {
         return Ok(false);
     }
@@ -1301,7 +1331,9 @@ fn main() -> ExitCode {
             true
         }),
     };
-    // The FMUs unpacked for this command (thread-local runners are never dropped).
+    // The workers of this thread, and the FMUs unpacked for this command (thread-local
+    // runners are never dropped).
+    master::isolate::stop_this_threads_workers();
     cosim::unpack::remove_this_process_folder();
     match result {
         Ok(true) => ExitCode::SUCCESS,

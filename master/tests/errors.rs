@@ -402,3 +402,104 @@ fn step_counts_out_of_bounds_are_refused_before_anything_runs() {
         assert!(!out.exists(), "{args:?}");
     }
 }
+
+/// Values that would be silently overridden, or that no run can use, are refused before
+/// anything runs, naming what is wrong; nothing is written.
+#[test]
+fn values_that_would_be_ignored_or_cannot_run_are_refused_up_front() {
+    let dir = common::scratch("errors-refused");
+    let candidates = dir.join("candidates.csv");
+    std::fs::write(&candidates, "Kp,Kd,Ki,Ka\n30,1,1,1\n").unwrap();
+    let c = candidates.to_str().unwrap();
+    let scenarios = dir.join("typo.toml");
+    std::fs::write(
+        &scenarios,
+        "[[scenario]]\nid = \"a\"\nname = \"A\"\nsett = [\"plant.m_payload=2\"]\n",
+    )
+    .unwrap();
+    let s = scenarios.to_str().unwrap();
+    for (args, expect) in [
+        (
+            vec!["simulate", "--set", "plant.q0_1=0.5"],
+            "plant.q0_1 is given a value, but the connection trajectory.q_ref_1 -> plant.q0_1",
+        ),
+        (
+            vec!["evaluate", "--candidates", c, "--set", "controller.Kp=33"],
+            "controller.Kp is given a value",
+        ),
+        (
+            vec!["evaluate", "--candidates", c, "--set", "controller.Ku=100"],
+            "controller.Ku is given a value",
+        ),
+        (
+            vec!["evaluate", "--candidates", c, "--scenarios", s],
+            "unknown field `sett`",
+        ),
+        (
+            vec!["evaluate", "--candidates", c, "--alpha", "2"],
+            "2 is outside [0, 1]",
+        ),
+        (
+            vec!["evaluate", "--candidates", c, "--ku", "NaN"],
+            "NaN must be a finite positive number",
+        ),
+        (
+            vec!["tune", "--pop", "100000000000"],
+            "100000000000 is outside 2 to 100000",
+        ),
+        (
+            vec!["evaluate", "--candidates", c, "--threads", "0"],
+            "0 is outside 1 to",
+        ),
+        (
+            vec!["simulate", "--run-timeout", "1e300"],
+            "1e300 is outside (0, 1e6] seconds",
+        ),
+    ] {
+        let out = dir.join("out");
+        let run = common::master_command(&args, &out).output().unwrap();
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(!run.status.success(), "{args:?}");
+        assert!(stderr.contains(expect), "{args:?}: {stderr}");
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+}
+
+/// A tuning in which every closed loop failed has no result: it exits with an error that points
+/// to the reasons in its summary.
+#[test]
+fn a_tuning_whose_every_run_failed_is_an_error() {
+    let dir = common::scratch("errors-all-failed");
+    let out = dir.join("out");
+    let run = common::master_command(
+        &[
+            "tune",
+            "--quiet",
+            "--pop",
+            "4",
+            "--gen",
+            "1",
+            "--alpha",
+            "0.5",
+            "--ku",
+            "44",
+            "--set",
+            "plant.l_rod=0.3",
+        ],
+        &out,
+    )
+    .output()
+    .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(!run.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("every one of the 4 closed loops failed")
+            && stderr.contains("failure_reasons"),
+        "{stderr}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("it2_summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["failures"], 4);
+    assert!(!summary["failure_reasons"].as_array().unwrap().is_empty());
+}

@@ -59,14 +59,15 @@ fn exported_paper_system_reimports_and_runs_bit_for_bit() {
     assert_eq!(imported.step, toml.step);
     assert_eq!(imported.stop_time, toml.stop_time);
     assert!(imported.fmu[0].sampled && !imported.fmu[1].sampled);
-    // The connections to the plant's q0 come back from the cosim annotation, and the SSP
-    // parameter values q0_i = q_ref_i(t0) beside them.
+    // The connections to the plant's q0 come back from the cosim annotation; the SSP parameter
+    // values q0_i = q_ref_i(t0), written for tools without them, are dropped (the connection
+    // sets them).
     for i in 1..=3 {
         assert!(imported.connection.contains(&ConnectionConfig {
             from: format!("trajectory.q_ref_{i}"),
             to: format!("plant.q0_{i}"),
         }));
-        assert!(imported.fmu[1].parameters.contains_key(&format!("q0_{i}")));
+        assert!(!imported.fmu[1].parameters.contains_key(&format!("q0_{i}")));
     }
     let a = run(toml);
     let b = run(imported);

@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::output;
 use cosim::runner::{ParamHandle, ParamValue};
 
@@ -91,9 +91,28 @@ pub struct ControllerHandles {
 }
 
 impl ControllerHandles {
-    /// Resolves the handles in the evaluator's system (FMU `controller`).
+    /// Resolves the handles in the evaluator's system (FMU `controller`). The experiments set
+    /// these parameters for every run, so a value the system gives them (its parameters, a
+    /// `--set`, a scenario's `set`) would be silently overridden: it is refused, naming it.
     pub fn new(e: &Evaluator) -> Result<Self> {
-        let p = |n: &str| e.parameter(&format!("controller.{n}"));
+        let config = e.system().config();
+        let p = |n: &str| {
+            let fixed = config
+                .fmu
+                .iter()
+                .any(|f| f.name == "controller" && f.parameters.contains_key(n));
+            if fixed {
+                return Err(Error::config(
+                    &config.origin.label,
+                    format!(
+                        "controller.{n} is given a value (--set, the system's parameters or a \
+                         scenario's set), but this experiment sets it for every run (the \
+                         candidate's gains; alpha and Ku by --alpha and --ku): remove it"
+                    ),
+                ));
+            }
+            e.parameter(&format!("controller.{n}"))
+        };
         Ok(ControllerHandles {
             mode: p("mode")?,
             alpha: p("alpha")?,

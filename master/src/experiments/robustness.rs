@@ -62,6 +62,7 @@ pub const PSO_PID: &str = "PSO PID";
 
 /// One scenario: everything nominal except its `--set` overrides and algorithm.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// Short identifier (`--scenarios`, CSV).
     pub id: String,
