@@ -214,10 +214,10 @@ impl SystemConfig {
                 self.stop_time, self.start_time
             ));
         }
-        if !(self.step.is_nan() || self.stop_time.is_nan()) {
-            if let Err(why) = step_count(self.start_time, self.stop_time, self.step) {
-                return bad(why);
-            }
+        if !(self.step.is_nan() || self.stop_time.is_nan())
+            && let Err(why) = step_count(self.start_time, self.stop_time, self.step)
+        {
+            return bad(why);
         }
         if self.fmu.is_empty() {
             return bad("no [[fmu]] in the system".into());
