@@ -74,9 +74,13 @@ impl FmuArchive {
             path: path.to_path_buf(),
             message,
         };
+        if path.is_dir() {
+            return Err(fail("is a folder, not an FMU file".into()));
+        }
         if !path.is_file() {
             return Err(fail("no such FMU file".into()));
         }
+        crate::output::protect_input(path);
         let peek = fmi::import::peek_descr_path(path).map_err(|e| {
             fail(match archive_lacks(path, "modelDescription.xml") {
                 Some(true) => "the archive has no modelDescription.xml at its root".to_string(),

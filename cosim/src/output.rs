@@ -2,7 +2,8 @@
 //! a half-written file behind.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use crate::error::{Error, Result};
 
@@ -40,9 +41,40 @@ pub fn remove_stale_temporaries(dir: &Path, name: &str) -> usize {
     removed
 }
 
+/// The files this process reads as inputs (system descriptions, FMUs, candidates), which no
+/// result file may replace.
+static INPUTS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Marks the existing file `path` as an input of this process: [`write_atomic`] refuses to
+/// replace it (a mistyped `--out` must not destroy the system, an FMU or a candidates file).
+pub fn protect_input(path: &Path) {
+    if let (Ok(p), Ok(mut inputs)) = (path.canonicalize(), INPUTS.lock())
+        && !inputs.contains(&p)
+    {
+        inputs.push(p);
+    }
+}
+
+fn is_input(path: &Path) -> bool {
+    let Ok(p) = path.canonicalize() else {
+        return false; // not there yet: not an input
+    };
+    INPUTS.lock().is_ok_and(|inputs| inputs.contains(&p))
+}
+
 /// Writes `bytes` to `path` through a temporary file `.<name>.<pid>.tmp` in the same directory,
-/// removed on every error; stale temporaries of `path` left by killed writers go first.
+/// removed on every error; stale temporaries of `path` left by killed writers go first. A file
+/// this process reads as an input ([`protect_input`]) is never replaced.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    if is_input(path) {
+        return Err(Error::io(
+            path,
+            std::io::Error::other(
+                "this file is an input of the run (a system, an FMU or a candidates file), \
+                 so a result must not replace it: choose another output path",
+            ),
+        ));
+    }
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())

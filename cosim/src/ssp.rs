@@ -980,7 +980,9 @@ pub fn import(path: &Path) -> Result<SystemConfig> {
     let number = |what: &str, text: &str| -> Result<f64> {
         text.trim()
             .parse::<f64>()
-            .map_err(|_| bad(format!("{what} = \"{text}\" is not a number")))
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| bad(format!("{what} = \"{text}\" is not a finite number")))
     };
     if let Some(de) = root.child(NS_SSD, "DefaultExperiment") {
         if let Some(t) = de.attr("startTime") {

@@ -159,6 +159,7 @@ impl SystemConfig {
     /// [`SystemConfig::apply`] reports as missing unless `--set master.step=` (or
     /// `master.stop_time=`) gives it.
     pub fn from_file(path: &Path) -> Result<Self> {
+        crate::output::protect_input(path);
         let ext = path
             .extension()
             .map(|e| e.to_string_lossy().to_ascii_lowercase());

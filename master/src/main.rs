@@ -1030,6 +1030,13 @@ fn robustness_study(
     );
     for d in &r.degradation {
         let show = |v: Option<f64>| v.map_or("unbounded".to_string(), |v| format!("{v:.3}"));
+        if d.scenarios == 0 {
+            say!(
+                "  {:<22} no perturbed scenario was run: no ratio",
+                d.controller
+            );
+            continue;
+        }
         say!(
             "  {:<22} median f1 ratio {}, worst {} ({} of {} perturbed scenarios failed)",
             d.controller,

@@ -119,8 +119,9 @@ fn differing_option(
     }
     if i.early_stop_f1 != want.early_stop_f1 {
         return Some(format!(
-            "--no-early-stop (state: early stop {:?}, given {:?})",
-            i.early_stop_f1, want.early_stop_f1
+            "--no-early-stop (state: {}, given: {})",
+            early_stop_words(i.early_stop_f1),
+            early_stop_words(want.early_stop_f1)
         ));
     }
     if i.scenarios.as_ref().map(|s| &s.scenarios) != want.scenarios.as_ref().map(|s| &s.scenarios) {
@@ -299,4 +300,11 @@ pub fn tell(dir: &Path, files: &[PathBuf]) -> Result<usize> {
     state.checkpoint = n.checkpoint_of(&st, serde_json::to_value(stats).ok());
     save(dir, &state)?;
     Ok(st.generation)
+}
+
+/// The f1 early stop in words: "early stop at f1 = 10" or "no early stop".
+fn early_stop_words(limit: Option<f64>) -> String {
+    limit.map_or("no early stop".into(), |l| {
+        format!("early stop at f1 = {l}")
+    })
 }

@@ -208,6 +208,7 @@ fn integer(
 /// ignored). Errors name the file and the row (0-based, the first line after the header is
 /// row 0).
 pub fn read_candidates(path: &Path) -> Result<Vec<[f64; 4]>> {
+    cosim::output::protect_input(path);
     let mut reader = open(path)?;
     let header = reader.headers().map_err(|e| csv_error(path, e))?.clone();
     let cols = columns(path, &header, &CANDIDATE_COLUMNS)?;

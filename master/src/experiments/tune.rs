@@ -494,13 +494,17 @@ fn run_with(
     // The statistics of the parts before this one (stored with the checkpoint).
     let mut before = Statistics::default();
     if cfg.resume {
-        let saved = saved_identity(common, &cfg.label).ok_or_else(|| {
+        let path = identity_path(common, &cfg.label);
+        let text = std::fs::read_to_string(&path).map_err(|e| {
             Error::config(
                 "tune --resume",
-                format!(
-                    "no {} beside the checkpoint",
-                    identity_path(common, &cfg.label).display()
-                ),
+                format!("{}: {e} (it belongs beside the checkpoint)", path.display()),
+            )
+        })?;
+        let saved: RunIdentity = serde_json::from_str(&text).map_err(|e| {
+            Error::config(
+                "tune --resume",
+                format!("{} cannot be read: {e}", path.display()),
             )
         })?;
         let differs = |what: &str| {
@@ -535,6 +539,15 @@ fn run_with(
         }
         let c = optim::nsga2::Checkpoint::load(&checkpoint)
             .map_err(|err| Error::config("tune --resume", err.to_string()))?;
+        if c.state.generation > cfg.generations {
+            return Err(Error::config(
+                "tune --resume",
+                format!(
+                    "the run has {} generations done, more than --gen {}: give --gen {} or more",
+                    c.state.generation, cfg.generations, c.state.generation
+                ),
+            ));
+        }
         if let Some(extra) = c.extra {
             before = serde_json::from_value(extra).map_err(|err| {
                 Error::config(
@@ -543,8 +556,6 @@ fn run_with(
                 )
             })?;
         }
-    } else {
-        output::write_json(&identity_path(common, &cfg.label), &identity)?;
     }
     let mut nsga = optim::nsga2::Nsga2::new(&problem, config)
         .map_err(|err| Error::config("tune", err.to_string()))?
@@ -553,6 +564,11 @@ fn run_with(
             serde_json::to_value(before.plus(problem.statistics())).unwrap_or_default()
         })
         .with_cancel_flag(common.cancel.clone());
+    // Written once the settings are known to be valid, so a refused start never replaces the
+    // identity of an earlier run in the folder.
+    if !cfg.resume {
+        output::write_json(&identity_path(common, &cfg.label), &identity)?;
+    }
     let result = if cfg.resume {
         nsga.resume(&checkpoint)
     } else {
@@ -790,7 +806,18 @@ fn write_files(
         ("min_f2", r.min_f2),
         ("compromise", r.compromise),
     ] {
-        let Some(p) = point else { continue };
+        let Some(p) = point else {
+            // No such point in this run: the files of an earlier run into the same folder go,
+            // so that nothing beside this summary describes a point it does not have.
+            for stale in [
+                format!("{label}_response_{name}.csv"),
+                format!("{label}_{name}_errors.svg"),
+                format!("{label}_{name}_torques.svg"),
+            ] {
+                let _ = std::fs::remove_file(common.path(&stale));
+            }
+            continue;
+        };
         let run = e.simulate(&h.fuzzy(r.config.alpha, r.config.ku, p.x()))?;
         r.responses.push(summarize(name, p.x(), &run));
         let csv = common.path(&format!("{label}_response_{name}.csv"));
