@@ -881,8 +881,15 @@ fn evaluate(
             Fitness::robust(&owned, set, alpha, ku)?
         }
     };
+    let problem = master::experiments::tune::problem_fingerprint(
+        alpha,
+        ku,
+        evaluator.early_stop_f1,
+        &toml::to_string(e.0.system().config()).unwrap_or_default(),
+        set.as_ref(),
+    );
     let start = std::time::Instant::now();
-    let rows = batch::evaluate(&fitness, &xs, slice, common)?;
+    let rows = batch::evaluate(&fitness, &xs, slice, &problem, common)?;
     batch::write_results(out, &rows)?;
     let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
     say!(

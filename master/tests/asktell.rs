@@ -1,7 +1,8 @@
 //! Ask/tell by hand (population 12, 3 generations, results in two slices per generation)
 //! ends at the front and objective values of `master tune` with the same seed, bit for bit;
 //! a tell with a missing or duplicated row, or another generation's results, is refused
-//! naming it; an ask with other options is refused naming the option.
+//! naming it, and so are results scored on another problem (another Ku); an ask with other
+//! options is refused naming the option.
 
 mod common;
 
@@ -135,6 +136,28 @@ fn ask_tell_by_hand_equals_tune() {
                     b.to_str().unwrap(),
                 ],
                 "not candidate 0 of generation 2",
+            );
+            // Results scored with another Ku (the evaluate options forgotten) are refused.
+            let fmu = common::fmu_dir();
+            let candidates = state.join("candidates.csv");
+            let wrong = dir.join("wrong_ku.csv");
+            ok(&[
+                "evaluate",
+                "--candidates",
+                candidates.to_str().unwrap(),
+                "--out",
+                wrong.to_str().unwrap(),
+                "--alpha",
+                "0.5",
+                "--ku",
+                "45",
+                "--quiet",
+                "--fmu-dir",
+                fmu.to_str().unwrap(),
+            ]);
+            refused(
+                &["tell", "--state", st, wrong.to_str().unwrap()],
+                "scored on another problem",
             );
             let mut other: Vec<&str> = vec![
                 "ask",

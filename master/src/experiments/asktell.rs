@@ -234,6 +234,19 @@ pub fn tell(dir: &Path, files: &[PathBuf]) -> Result<usize> {
     let mut by_row: BTreeMap<usize, (ResultRow, PathBuf)> = BTreeMap::new();
     for f in files {
         for r in batch::read_results(f)? {
+            if r.problem != state.identity.problem() {
+                return Err(Error::config(
+                    f.display().to_string(),
+                    format!(
+                        "row {}: scored on another problem (fingerprint {}, the state's is {}): \
+                         alpha, Ku, the early stop, the system with its --set or the scenarios \
+                         differ; run `master evaluate` with the options given to `master ask`",
+                        r.row,
+                        r.problem,
+                        state.identity.problem()
+                    ),
+                ));
+            }
             if r.row >= xs.len() {
                 return Err(Error::config(
                     f.display().to_string(),

@@ -20,9 +20,10 @@ pub const CANDIDATE_COLUMNS: [&str; 4] = ["Kp", "Kd", "Ki", "Ka"];
 
 /// The columns of a results file: the candidate's row (0-based, in the candidates file), its
 /// gains, f1, f2, the constraint violation, how it ended and the FMU's message, then the two
-/// constraint values `g1 = f1 - 10 (+ unsimulated share)`, `g2 = f2 - 20` and the runs'
-/// statistics (which `master tell` needs to continue bit for bit).
-pub const RESULT_COLUMNS: [&str; 16] = [
+/// constraint values `g1 = f1 - 10 (+ unsimulated share)`, `g2 = f2 - 20`, the runs'
+/// statistics (which `master tell` needs to continue bit for bit) and the fingerprint of the
+/// problem they were scored on ([`super::tune::problem_fingerprint`]).
+pub const RESULT_COLUMNS: [&str; 17] = [
     "row",
     "Kp",
     "Kd",
@@ -39,6 +40,7 @@ pub const RESULT_COLUMNS: [&str; 16] = [
     "failures",
     "steps",
     "scenarios",
+    "problem",
 ];
 
 /// Part `index` of `count` contiguous parts of a candidates file (`I/N`, I in 0..N, 0-based:
@@ -108,11 +110,19 @@ pub struct ResultRow {
     pub statistics: Statistics,
     /// Closed loops run for it (1, or the number of scenarios).
     pub scenarios: usize,
+    /// The fingerprint of the problem it was scored on ([`super::tune::problem_fingerprint`]).
+    pub problem: String,
 }
 
 impl ResultRow {
     /// The row of candidate `row` = `x` scored as `s`.
-    pub fn new(row: usize, x: [f64; 4], s: super::tune::Scored, scenarios: usize) -> Self {
+    pub fn new(
+        row: usize,
+        x: [f64; 4],
+        s: super::tune::Scored,
+        scenarios: usize,
+        problem: &str,
+    ) -> Self {
         // The raw values (always finite: Fitness::score never gives NaN or infinity), so that
         // `master tell` sanitises exactly what `master tune` does.
         let e = s.evaluation;
@@ -130,6 +140,7 @@ impl ResultRow {
             message: s.message.unwrap_or_default(),
             statistics: s.statistics,
             scenarios,
+            problem: problem.to_string(),
         }
     }
 
@@ -260,6 +271,7 @@ pub fn write_results(path: &Path, rows: &[ResultRow]) -> Result<()> {
             r.statistics.failures.to_string(),
             r.statistics.steps.to_string(),
             r.scenarios.to_string(),
+            r.problem.clone(),
         ];
         w.write_record(&rec).map_err(io)?;
     }
@@ -300,6 +312,7 @@ pub fn read_results(path: &Path) -> Result<Vec<ResultRow>> {
                 steps: integer(path, &rec, row, c[14], "steps")?,
             },
             scenarios: integer(path, &rec, row, c[15], "scenarios")?,
+            problem: field(path, &rec, row, c[16], "problem")?.to_string(),
         });
     }
     Ok(out)
@@ -311,6 +324,7 @@ pub fn evaluate(
     fitness: &Fitness<'_>,
     candidates: &[[f64; 4]],
     slice: Slice,
+    problem: &str,
     common: &Common,
 ) -> Result<Vec<ResultRow>> {
     let rows = slice.rows(candidates.len());
@@ -322,7 +336,7 @@ pub fn evaluate(
                 return None;
             }
             let x = candidates[row];
-            let r = ResultRow::new(row, x, fitness.score(x), fitness.runs());
+            let r = ResultRow::new(row, x, fitness.score(x), fitness.runs(), problem);
             bar.inc(1);
             Some(r)
         })

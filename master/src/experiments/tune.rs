@@ -48,6 +48,47 @@ pub struct TuneConfig {
     pub resume: bool,
 }
 
+/// A short fingerprint of the problem candidates are scored on: alpha, Ku, the f1 early stop,
+/// the system (with every `--set`) and the scenarios. `master evaluate` writes it in every row
+/// of a results file and `master tell` compares it with its state's, so that results scored on
+/// another problem are never merged (16 hex digits of FNV-1a 64; it detects mistakes, it is not
+/// a cryptographic hash).
+pub fn problem_fingerprint(
+    alpha: f64,
+    ku: f64,
+    early_stop_f1: Option<f64>,
+    system: &str,
+    scenarios: Option<&ScenarioSet>,
+) -> String {
+    let text = serde_json::to_string(&(
+        alpha.to_bits(),
+        ku.to_bits(),
+        early_stop_f1.map(f64::to_bits),
+        system,
+        scenarios,
+    ))
+    .unwrap_or_default();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+impl RunIdentity {
+    /// The [`problem_fingerprint`] of this run.
+    pub fn problem(&self) -> String {
+        problem_fingerprint(
+            self.alpha,
+            self.ku,
+            self.early_stop_f1,
+            &self.system,
+            self.scenarios.as_ref(),
+        )
+    }
+}
+
 /// What a tuning run depends on beyond the NSGA-II settings: written beside its checkpoint,
 /// checked on `--resume` so that a resumed run cannot silently continue another problem.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
