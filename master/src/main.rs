@@ -689,9 +689,29 @@ fn sweep_with_rule(
     Ok(r)
 }
 
-fn saved_sweep(common: &Common) -> Option<SweepResult> {
-    let text = std::fs::read_to_string(common.path("sweep.json")).ok()?;
-    serde_json::from_str(&text).ok()
+/// The sweep in the output folder, if any, for taking alpha and Ku from: an error if it was
+/// made for another system than `e`'s (its Ku would belong to another loop).
+fn saved_sweep(common: &Common, e: &Evaluator) -> Result<Option<SweepResult>> {
+    let path = common.path("sweep.json");
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return Ok(None);
+    };
+    let sweep: SweepResult = serde_json::from_str(&text).map_err(|err| {
+        Error::config(
+            path.display().to_string(),
+            format!("cannot be read ({err}); give --alpha and --ku, or sweep again"),
+        )
+    })?;
+    let system = toml::to_string(e.system().config()).unwrap_or_default();
+    if !sweep.system.is_empty() && sweep.system != system {
+        return Err(Error::config(
+            path.display().to_string(),
+            "this sweep was made for another system (FMUs, parameters, --set or algorithm), so \
+             its alpha and Ku are not this loop's: give --alpha and --ku, or sweep this system \
+             into another --out",
+        ));
+    }
+    Ok(Some(sweep))
 }
 
 /// Prints a tuning's outcome; an error when every closed loop failed (the summary, written,
@@ -787,7 +807,12 @@ fn tune_with(
     let previous = resume
         .then(|| master::experiments::tune::saved_identity(common, label))
         .flatten();
-    let saved = saved_sweep(common);
+    let (alpha_given, ku_given) = (alpha.is_some(), ku.is_some());
+    let saved = if alpha.is_some() && ku.is_some() {
+        None
+    } else {
+        saved_sweep(common, &e.0)?
+    };
     let alpha = alpha
         .or(previous.as_ref().map(|p| p.alpha))
         .or(saved.as_ref().map(|s| s.best_alpha))
@@ -808,6 +833,15 @@ fn tune_with(
             ));
         }
     };
+    if previous.is_none() && saved.is_some() {
+        let from = |given: bool| if given { "given" } else { "from sweep.json" };
+        say!(
+            "tune: alpha {alpha} ({}), Ku {ku} ({}) in {}",
+            from(alpha_given),
+            from(ku_given),
+            common.out_dir.display()
+        );
+    }
     let cfg = TuneConfig {
         label: label.into(),
         alpha,
@@ -987,7 +1021,11 @@ fn baseline(
             format!(" (on a bound: {})", pid.on_bound.join(", "))
         }
     );
-    let ku = match ku_type1.or(saved_sweep(common).and_then(|s| s.at(0.0).map(|p| p.ku))) {
+    let swept = match ku_type1 {
+        Some(_) => None,
+        None => saved_sweep(common, &e.0)?.and_then(|s| s.at(0.0).map(|p| p.ku)),
+    };
+    let ku = match ku_type1.or(swept) {
         Some(k) => k,
         None => {
             let cfg = SweepConfig {

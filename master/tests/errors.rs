@@ -503,3 +503,28 @@ fn a_tuning_whose_every_run_failed_is_an_error() {
     assert_eq!(summary["failures"], 4);
     assert!(!summary["failure_reasons"].as_array().unwrap().is_empty());
 }
+
+/// `tune` takes alpha and Ku from the sweep in --out only when that sweep was made for the same
+/// system; for another one it refuses, instead of tuning another loop's Ku.
+#[test]
+fn tune_refuses_the_alpha_and_ku_of_a_sweep_of_another_system() {
+    let dir = common::scratch("errors-sweep-system");
+    let out = dir.join("out");
+    let short = ["--set", "master.stop_time=0.5"];
+    let mut sweep = vec!["sweep", "--alpha-step", "1"];
+    sweep.extend(short);
+    common::run_master(&sweep, &out);
+    let mut same = vec!["tune", "--pop", "4", "--gen", "1"];
+    same.extend(short);
+    let said = common::run_master(&same, &out);
+    assert!(said.contains("(from sweep.json)"), "{said}");
+    let other = common::master_command(&["tune", "--quiet", "--pop", "4", "--gen", "1"], &out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&other.stderr);
+    assert!(!other.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("this sweep was made for another system"),
+        "{stderr}"
+    );
+}

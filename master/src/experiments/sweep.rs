@@ -181,6 +181,10 @@ pub struct SweepResult {
     /// Wall time of the sweep (s).
     #[serde(default)]
     pub wall_seconds: f64,
+    /// The system swept (TOML, with every `--set` and `--algorithm`): `tune` and `baseline`
+    /// take alpha and Ku from this file only for the same system. Empty in older files.
+    #[serde(default)]
+    pub system: String,
 }
 
 impl SweepResult {
@@ -505,6 +509,7 @@ pub fn run(e: &Evaluator, cfg: &SweepConfig, common: &Common) -> Result<SweepRes
         gain_margin: GAIN_MARGIN,
         figures: Vec::new(),
         wall_seconds: 0.0,
+        system: toml::to_string(e.system().config()).unwrap_or_default(),
     };
     write_csv(common, &points)?;
     result.figures = write_figures(common, &result)?;
