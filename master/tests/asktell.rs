@@ -159,6 +159,24 @@ fn ask_tell_by_hand_equals_tune() {
                 &["tell", "--state", st, wrong.to_str().unwrap()],
                 "scored on another problem",
             );
+            // An edited row (a negative f1) is no result of evaluate.
+            let text = std::fs::read_to_string(&a).unwrap();
+            let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+            let mut cells: Vec<String> = lines[1].split(',').map(str::to_string).collect();
+            cells[5] = "-5".into();
+            lines[1] = cells.join(",");
+            let edited = dir.join("edited.csv");
+            std::fs::write(&edited, lines.join("\n") + "\n").unwrap();
+            refused(
+                &[
+                    "tell",
+                    "--state",
+                    st,
+                    edited.to_str().unwrap(),
+                    b.to_str().unwrap(),
+                ],
+                "objectives are never negative",
+            );
             let mut other: Vec<&str> = vec![
                 "ask",
                 "--state",

@@ -247,6 +247,20 @@ pub fn tell(dir: &Path, files: &[PathBuf]) -> Result<usize> {
                     ),
                 ));
             }
+            let expected = state
+                .identity
+                .scenarios
+                .as_ref()
+                .map_or(1, |s| s.scenarios.len());
+            if let Err(why) = r.check(expected) {
+                return Err(Error::config(
+                    f.display().to_string(),
+                    format!(
+                        "row {}: {why}; this is not a result of `master evaluate`",
+                        r.row
+                    ),
+                ));
+            }
             if r.row >= xs.len() {
                 return Err(Error::config(
                     f.display().to_string(),

@@ -144,6 +144,49 @@ impl ResultRow {
         }
     }
 
+    /// Whether the row is one `master evaluate` could have written for a problem of
+    /// `scenarios` closed loops per candidate: objectives non-negative, the violation the one
+    /// its constraints give, the status matching its statistics. `master tell` refuses any
+    /// other (an edited or mixed-up results file), naming the first broken rule.
+    pub fn check(&self, scenarios: usize) -> std::result::Result<(), String> {
+        if self.scenarios != scenarios {
+            return Err(format!(
+                "{} closed loops per candidate, the state's problem has {scenarios}",
+                self.scenarios
+            ));
+        }
+        if self.f.iter().any(|&f| f < 0.0) {
+            return Err(format!(
+                "f1 = {}, f2 = {}: objectives are never negative",
+                self.f[0], self.f[1]
+            ));
+        }
+        let cv = optim::problem::sanitize(self.x.to_vec(), self.evaluation(), 2, 2).cv;
+        if cv.to_bits() != self.violation.to_bits() {
+            return Err(format!(
+                "violation = {} but g1 = {}, g2 = {} give {cv}",
+                self.violation, self.g[0], self.g[1]
+            ));
+        }
+        let s = &self.statistics;
+        let consistent = match self.status {
+            // A failed candidate scores f2 = 1e6 (FMU error or non-finite objectives).
+            Status::Failed => self.f[1] == 1e6,
+            Status::StoppedEarly => s.failures == 0 && s.early_stops >= 1,
+            Status::Ok => s.failures == 0 && s.early_stops == 0,
+        };
+        if !consistent {
+            return Err(format!(
+                "status {} with f2 = {}, {} failures and {} early stops",
+                self.status.as_str(),
+                self.f[1],
+                s.failures,
+                s.early_stops
+            ));
+        }
+        Ok(())
+    }
+
     /// The evaluation NSGA-II is told.
     pub fn evaluation(&self) -> optim::problem::Evaluation {
         optim::problem::Evaluation::constrained(self.f.to_vec(), self.g.to_vec())
