@@ -913,7 +913,17 @@ pub fn import(path: &Path) -> Result<SystemConfig> {
                     e.label()
                 )));
             }
-            components.push(import_component(&label, &base_dir, e)?);
+            let component = import_component(&label, &base_dir, e)?;
+            if components
+                .iter()
+                .any(|c| c.config.name == component.config.name)
+            {
+                return Err(bad(format!(
+                    "two ssd:Component elements are named \"{}\"",
+                    component.config.name
+                )));
+            }
+            components.push(component);
         }
     }
     if components.is_empty() {
@@ -1082,6 +1092,45 @@ pub fn import(path: &Path) -> Result<SystemConfig> {
     Ok(config)
 }
 
+/// Checks a connector's declaration against the FMU's variable: its kind (when given) is the
+/// variable's causality, its type element (when given) the variable's type, and a Real's unit
+/// (when both give one) the variable's unit. A declaration that contradicts the FMU is refused
+/// rather than ignored.
+fn check_connector(c: &Node, var: &MdVar) -> std::result::Result<(), String> {
+    if let Some(kind) = c.attr("kind")
+        && kind != var.causality
+    {
+        return Err(format!(
+            "is declared kind=\"{kind}\", but the FMU's variable is of causality \"{}\"",
+            var.causality
+        ));
+    }
+    let declared = c.children.iter().find(|t| t.ns.as_deref() == Some(NS_SSC));
+    if let Some(t) = declared {
+        let expected = match var.ty {
+            MdType::Real => "Real",
+            MdType::Integer => "Integer",
+            MdType::Boolean => "Boolean",
+            MdType::String => "String",
+            MdType::Enumeration => "Enumeration",
+        };
+        if t.name != expected {
+            return Err(format!(
+                "is declared ssc:{}, but the FMU's variable is {expected}",
+                t.name
+            ));
+        }
+        if let (Some(u), Some(v)) = (t.attr("unit"), var.unit.as_deref())
+            && u != v
+        {
+            return Err(format!(
+                "is declared in unit \"{u}\", but the FMU's variable is in \"{v}\""
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The `ssc:Annotation` elements of `type` under `node`'s `ssd:Annotations`.
 fn annotations<'a>(node: &'a Node, ty: &'a str) -> impl Iterator<Item = &'a Node> {
     node.children(NS_SSD, "Annotations")
@@ -1132,11 +1181,16 @@ fn import_component(label: &str, base_dir: &Path, e: &Node) -> Result<ImportedCo
             let cname = c
                 .attr("name")
                 .ok_or_else(|| bad(format!("{owner}: an ssd:Connector has no name")))?;
-            if !info.vars.contains_key(cname) {
+            let Some(var) = info.vars.get(cname) else {
                 return Err(bad(format!(
                     "{owner}: ssd:Connector \"{cname}\" is not a variable of the FMU {source}"
                 )));
-            }
+            };
+            check_connector(c, var).map_err(|why| {
+                bad(format!(
+                    "{owner}: ssd:Connector \"{cname}\" {why} (FMU {source})"
+                ))
+            })?;
             connectors.push((cname.to_string(), c.attr("kind").unwrap_or("").to_string()));
         }
     }

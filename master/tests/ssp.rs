@@ -166,6 +166,42 @@ fn import_errors_name_the_element() {
         "{e}"
     );
 
+    // Declarations that contradict the FMU: kind, type, unit; and two components of one name.
+    let plant_tau = "<ssd:Connector name=\"tau_1\" kind=\"input\"><ssc:Real unit=\"N.m\"/>";
+    for (declared, expect) in [
+        (
+            "<ssd:Connector name=\"tau_1\" kind=\"output\"><ssc:Real unit=\"N.m\"/>",
+            "is declared kind=\"output\", but the FMU's variable is of causality \"input\"",
+        ),
+        (
+            "<ssd:Connector name=\"tau_1\" kind=\"input\"><ssc:Integer/>",
+            "is declared ssc:Integer, but the FMU's variable is Real",
+        ),
+        (
+            "<ssd:Connector name=\"tau_1\" kind=\"input\"><ssc:Real unit=\"m\"/>",
+            "is declared in unit \"m\", but the FMU's variable is in \"N.m\"",
+        ),
+    ] {
+        assert!(text.contains(plant_tau));
+        let e = import_error(&dir, &text.replacen(plant_tau, declared, 1));
+        assert!(
+            e.contains("ssd:Component \"plant\": ssd:Connector \"tau_1\"") && e.contains(expect),
+            "{e}"
+        );
+    }
+    let e = import_error(
+        &dir,
+        &text.replacen(
+            "<ssd:Component name=\"trajectory\"",
+            "<ssd:Component name=\"plant\"",
+            1,
+        ),
+    );
+    assert!(
+        e.contains("two ssd:Component elements are named \"plant\""),
+        "{e}"
+    );
+
     let e = import_error(&dir, "<a/>");
     assert!(e.contains("not an SSP 1.0"), "{e}");
     let e = import_error(&dir, "<ssd:SystemStructureDescription");
