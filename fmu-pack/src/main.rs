@@ -46,6 +46,8 @@ fn main() -> ExitCode {
         return ExitCode::FAILURE;
     }
     let result = fmu_pack::build_and_pack(&fmus, &out_dir);
+    // The FMUs the cross-check reference runs unpacked.
+    cosim::unpack::remove_this_process_folder();
     match result {
         Ok(paths) => {
             for p in paths {

@@ -50,7 +50,8 @@ fn ask(state: &Path) -> String {
     ok(&args)
 }
 
-fn evaluate(state: &Path, slice: &str, out: &Path) {
+/// `master evaluate` of the state's candidates at alpha 0.5 and `ku`, slice `slice`.
+fn evaluate_at(state: &Path, slice: &str, ku: &str, out: &Path) {
     let fmu = common::fmu_dir();
     let candidates = state.join("candidates.csv");
     ok(&[
@@ -64,11 +65,16 @@ fn evaluate(state: &Path, slice: &str, out: &Path) {
         "--alpha",
         "0.5",
         "--ku",
-        "44",
+        ku,
         "--quiet",
         "--fmu-dir",
         fmu.to_str().unwrap(),
     ]);
+}
+
+/// `master evaluate` as the state was asked (Ku 44).
+fn evaluate(state: &Path, slice: &str, out: &Path) {
+    evaluate_at(state, slice, "44", out);
 }
 
 fn bits(pop: &[optim::Individual]) -> Vec<Vec<u64>> {
@@ -138,23 +144,8 @@ fn ask_tell_by_hand_equals_tune() {
                 "not candidate 0 of generation 2",
             );
             // Results scored with another Ku (the evaluate options forgotten) are refused.
-            let fmu = common::fmu_dir();
-            let candidates = state.join("candidates.csv");
             let wrong = dir.join("wrong_ku.csv");
-            ok(&[
-                "evaluate",
-                "--candidates",
-                candidates.to_str().unwrap(),
-                "--out",
-                wrong.to_str().unwrap(),
-                "--alpha",
-                "0.5",
-                "--ku",
-                "45",
-                "--quiet",
-                "--fmu-dir",
-                fmu.to_str().unwrap(),
-            ]);
+            evaluate_at(&state, "0/1", "45", &wrong);
             refused(
                 &["tell", "--state", st, wrong.to_str().unwrap()],
                 "scored on another problem",
