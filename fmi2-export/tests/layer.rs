@@ -944,3 +944,49 @@ fn messages_with_percent_signs_arrive_unchanged() {
         fmi2FreeInstance(c);
     }
 }
+
+/// A step whose end overflows, or does not advance the time, is an error: the instance's time
+/// (fmi2LastSuccessfulTime) stays finite and moving (found by the controller's fuzz target:
+/// doStep(1e308, 1e308) had made the time inf with fmi2OK).
+#[test]
+fn a_step_whose_end_overflows_or_does_not_advance_is_an_error() {
+    // SAFETY: see the file-wide note.
+    unsafe {
+        for (h, needle) in [
+            (f64::MAX, "the step's end t + h = "),
+            (1.0, "is below the resolution of the time"),
+        ] {
+            let log = Log::default();
+            let c = instance_in(&log, FMI2_CO_SIMULATION, State::StepComplete).unwrap();
+            let mut t = 0.0;
+            assert_eq!(
+                fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut t),
+                Fmi2Status::Ok
+            );
+            let big = 1e300;
+            assert_eq!(
+                st(fmi2DoStep(c, t, big - t, 0)),
+                Fmi2Status::Ok,
+                "{:?}",
+                log.entries()
+            );
+            assert_eq!(
+                fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut t),
+                Fmi2Status::Ok
+            );
+            assert_eq!(t, big);
+            assert_eq!(st(fmi2DoStep(c, t, h, 0)), Fmi2Status::Error, "{needle}");
+            assert!(
+                logged(&log, needle),
+                "expected {needle:?}, log {:?}",
+                log.entries()
+            );
+            assert_eq!(
+                fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut t),
+                Fmi2Status::Ok
+            );
+            assert_eq!(t, big, "the time stays where it was");
+            fmi2FreeInstance(c);
+        }
+    }
+}

@@ -98,6 +98,18 @@ pub unsafe fn do_step<M: Fmi2Model>(
                         "communicationStepSize {h:?} must be finite and positive"
                     )));
                 }
+                let end = t + h;
+                if !end.is_finite() {
+                    return Err(Failure::error(format!(
+                        "the step's end t + h = {t:?} + {h:?} is not finite"
+                    )));
+                }
+                if end == t {
+                    return Err(Failure::error(format!(
+                        "communicationStepSize {h:?} is below the resolution of the time {t:?} \
+                         (t + h = t): the time would not advance"
+                    )));
+                }
                 let tol = TIME_TOLERANCE * inst.time.abs().max(1.0);
                 if (t - inst.time).abs() > tol {
                     return Err(Failure::error(format!(
