@@ -81,7 +81,12 @@ fuzz_one() {
     local executions
     executions="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)"
     local outcome="ok"
-    if [ "$rc" -ne 0 ]; then outcome="CRASH (exit $rc)"; fi
+    if [ "$rc" -eq 72 ]; then
+        outcome="interrupted (Ctrl-C or SIGINT; no crash)"
+        rc=0
+    elif [ "$rc" -ne 0 ]; then
+        outcome="CRASH (exit $rc)"
+    fi
     echo "$target: ${executions:-?} executions in $((end - start)) s, sanitizer $SANITIZER, $outcome" \
         >"$WORK/$target.summary"
     echo "$rc" >"$WORK/$target.rc"
