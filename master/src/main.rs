@@ -702,7 +702,7 @@ fn saved_sweep(common: &Common, e: &Evaluator) -> Result<Option<SweepResult>> {
             format!("cannot be read ({err}); give --alpha and --ku, or sweep again"),
         )
     })?;
-    let system = toml::to_string(e.system().config()).unwrap_or_default();
+    let system = e.system_text();
     if !sweep.system.is_empty() && sweep.system != system {
         return Err(Error::config(
             path.display().to_string(),
@@ -919,7 +919,7 @@ fn evaluate(
         alpha,
         ku,
         evaluator.early_stop_f1,
-        &toml::to_string(e.0.system().config()).unwrap_or_default(),
+        &e.0.system_text(),
         set.as_ref(),
     );
     let start = std::time::Instant::now();

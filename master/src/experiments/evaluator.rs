@@ -118,6 +118,12 @@ impl Evaluator {
         &self.system
     }
 
+    /// The system as TOML, with every `--set` and `--algorithm` applied: the text that run
+    /// identities, sweeps and problem fingerprints compare to tell one loop from another.
+    pub fn system_text(&self) -> String {
+        toml::to_string(self.system.config()).unwrap_or_default()
+    }
+
     /// A parameter handle of the system.
     pub fn parameter(&self, path: &str) -> Result<ParamHandle> {
         self.system.parameter(path)

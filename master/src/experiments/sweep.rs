@@ -509,7 +509,7 @@ pub fn run(e: &Evaluator, cfg: &SweepConfig, common: &Common) -> Result<SweepRes
         gain_margin: GAIN_MARGIN,
         figures: Vec::new(),
         wall_seconds: 0.0,
-        system: toml::to_string(e.system().config()).unwrap_or_default(),
+        system: e.system_text(),
     };
     write_csv(common, &points)?;
     result.figures = write_figures(common, &result)?;

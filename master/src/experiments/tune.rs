@@ -483,7 +483,7 @@ pub fn identity(
         pop: cfg.pop,
         seed: cfg.seed,
         early_stop_f1,
-        system: toml::to_string(e.system().config()).unwrap_or_default(),
+        system: e.system_text(),
         scenarios: scenarios.cloned(),
     }
 }
