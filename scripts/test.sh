@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Runs every test of the project on a fresh machine: set-up, formatting and lints, the Rust
-# tests (release profile, shared with the FMU build), packing the FMUs, and the Python suite in
-# tests/ that drives the packed FMUs with fmpy.
+# tests (release profile, shared with the FMU build), packing the FMUs, the leak check of the
+# FMU libraries under valgrind (release and packed), a short AddressSanitizer fuzz campaign of
+# every FMU target from the checked-in corpus, and the Python suite in tests/ that drives the
+# packed FMUs with fmpy, ecos and libcosim.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -17,5 +19,10 @@ cargo test --workspace --release
 echo "== pack the FMUs, build the master"
 cargo run --release -q -p fmu-pack -- "$ROOT/target/fmu"
 cargo build --release -q -p master
+echo "== leak check (valgrind): release libraries, then the packed FMUs"
+scripts/leaks.sh 1000
+scripts/leaks.sh --packed 1000
+echo "== fuzz (AddressSanitizer, ${FUZZ_SECONDS:=20} s per target)"
+scripts/fuzz.sh --jobs 2 "$FUZZ_SECONDS"
 echo "== pytest (fmpy)"
 FMU_DIR="$ROOT/target/fmu" MASTER_BIN="$ROOT/target/release/master" .venv/bin/python -m pytest tests -q -p no:cacheprovider

@@ -53,7 +53,7 @@ impl ModelFacts {
             .collect();
         ModelFacts {
             model_identifier: M::INFO.model_identifier.to_string(),
-            guid: fmi2_export::xml::guid::<M>().to_owned(),
+            guid: fmi2_export::xml::guid::<M>().to_string(),
             co_simulation: M::INFO.co_simulation,
             model_exchange: M::INFO.model_exchange,
             number_of_continuous_states: M::INFO.number_of_continuous_states,

@@ -92,7 +92,7 @@ pub struct Instance<M: Fmi2Model> {
     /// The logger.
     pub logger: Logger,
     /// The GUID of the interface.
-    pub guid: &'static str,
+    pub guid: crate::xml::Guid,
     /// Current time (communication point for CS, the time set for ME).
     pub time: f64,
     /// Start time of `fmi2SetupExperiment`.
@@ -105,7 +105,7 @@ pub struct Instance<M: Fmi2Model> {
 
 impl<M: Fmi2Model> Instance<M> {
     /// A new instance in state `instantiated`.
-    pub fn new(interface: Interface, logger: Logger, guid: &'static str) -> Self {
+    pub fn new(interface: Interface, logger: Logger, guid: crate::xml::Guid) -> Self {
         let mut model = M::instantiate();
         model.set_interface(interface);
         Instance {

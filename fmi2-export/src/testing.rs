@@ -183,7 +183,7 @@ impl<M: Fmi2Model> InProcess<M> {
     pub fn instantiate(co_simulation: bool, logging_on: bool) -> Result<Self, Vec<LogEntry>> {
         let log = Box::new(LogRecorder::default());
         let callbacks = log.callbacks();
-        let guid = crate::logger::to_cstring(crate::xml::guid::<M>());
+        let guid = crate::logger::to_cstring(crate::xml::guid::<M>().as_str());
         let ty = if co_simulation {
             FMI2_CO_SIMULATION
         } else {
@@ -411,7 +411,7 @@ pub fn initialized_co_simulation<M: Fmi2Model>() -> crate::types::Fmi2Component 
         step_finished: None,
         component_environment: std::ptr::null_mut(),
     };
-    let guid = crate::logger::to_cstring(crate::xml::guid::<M>());
+    let guid = crate::logger::to_cstring(crate::xml::guid::<M>().as_str());
     // SAFETY: every pointer is valid for the calls; the layer copies the callbacks.
     unsafe {
         let c = api::instantiate::<M>(

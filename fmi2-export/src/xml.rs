@@ -4,7 +4,7 @@
 
 use std::any::TypeId;
 use std::io::Cursor;
-use std::sync::{OnceLock, RwLock};
+use std::sync::Mutex;
 
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
@@ -20,40 +20,72 @@ const GUID_NAMESPACE: uuid::Uuid = uuid::Uuid::from_u128(0x6c1f_3c2e_5a0d_4e8b_9
 /// `generationTool` written into every modelDescription.xml.
 pub const GENERATION_TOOL: &str = concat!("fmi2-export ", env!("CARGO_PKG_VERSION"));
 
-/// The GUID of model `M`: a UUID v5 of its modelDescription.xml rendered without GUID, so it
-/// changes exactly when the interface does. Rendered once per model type and process (the
-/// interface is a constant of the type), then read from a table keyed by the type.
-pub fn guid<M: Fmi2Model>() -> &'static str {
-    type Table = RwLock<Vec<(TypeId, &'static str)>>;
-    static GUIDS: OnceLock<Table> = OnceLock::new();
-    let table = GUIDS.get_or_init(Table::default);
-    let key = TypeId::of::<M>();
-    let find = |rows: &[(TypeId, &'static str)]| rows.iter().find(|r| r.0 == key).map(|r| r.1);
-    // A poisoned lock only means a panic elsewhere while holding it: the rows stay valid.
-    if let Some(g) = find(&table.read().unwrap_or_else(|e| e.into_inner())) {
-        return g;
+/// The text of a GUID as this layer writes it: a UUID in braces, 38 ASCII characters, held by
+/// value so that caching it needs no heap memory.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub struct Guid([u8; GUID_LEN]);
+
+/// Length of a GUID's text: `{` + 36 characters of a hyphenated UUID + `}`.
+const GUID_LEN: usize = 38;
+
+impl Guid {
+    fn of_text(text: &str) -> Self {
+        let uuid = uuid::Uuid::new_v5(&GUID_NAMESPACE, text.as_bytes());
+        let mut bytes = [0u8; GUID_LEN];
+        bytes[0] = b'{';
+        uuid.hyphenated().encode_lower(&mut bytes[1..GUID_LEN - 1]);
+        bytes[GUID_LEN - 1] = b'}';
+        Guid(bytes)
     }
-    let mut rows = table.write().unwrap_or_else(|e| e.into_inner());
-    if let Some(g) = find(&rows) {
-        return g;
+
+    /// The GUID as text.
+    pub fn as_str(&self) -> &str {
+        // The bytes are ASCII by construction (braces, hex digits and hyphens).
+        std::str::from_utf8(&self.0).unwrap_or("")
     }
-    // One leaked string per model type of the process.
-    let g: &'static str = Box::leak(compute_guid::<M>().into_boxed_str());
-    rows.push((key, g));
-    g
 }
 
-fn compute_guid<M: Fmi2Model>() -> String {
-    let text = render_with_guid::<M>("");
-    format!(
-        "{{{}}}",
-        uuid::Uuid::new_v5(&GUID_NAMESPACE, text.as_bytes())
-    )
+impl std::fmt::Display for Guid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl std::fmt::Debug for Guid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Guid({})", self.as_str())
+    }
+}
+
+/// Model types whose GUID a process remembers; a further type's GUID is rendered on every call.
+/// A shipped library holds one model type, a test binary a few.
+const GUID_CACHE_SLOTS: usize = 8;
+
+/// The remembered GUIDs: fixed storage inside the library's own data, no heap memory, so that
+/// nothing outlives the library when an importer unloads it (fmpy does after every run).
+static GUID_CACHE: Mutex<[Option<(TypeId, Guid)>; GUID_CACHE_SLOTS]> =
+    Mutex::new([None; GUID_CACHE_SLOTS]);
+
+/// The GUID of model `M`: a UUID v5 of its modelDescription.xml rendered without GUID, so it
+/// changes exactly when the interface does. Rendered once per model type and process (the
+/// interface is a constant of the type), then read from a fixed table keyed by the type.
+pub fn guid<M: Fmi2Model>() -> Guid {
+    let key = TypeId::of::<M>();
+    // A poisoned lock only means a panic elsewhere while holding it: the slots stay valid.
+    let mut slots = GUID_CACHE.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, g)) = slots.iter().flatten().find(|(k, _)| *k == key) {
+        return *g;
+    }
+    let g = Guid::of_text(&render_with_guid::<M>(""));
+    if let Some(free) = slots.iter_mut().find(|s| s.is_none()) {
+        *free = Some((key, g));
+    }
+    g
 }
 
 /// The modelDescription.xml of model `M`.
 pub fn render<M: Fmi2Model>() -> String {
-    render_with_guid::<M>(guid::<M>())
+    render_with_guid::<M>(guid::<M>().as_str())
 }
 
 fn fmt_real(x: f64) -> String {

@@ -853,12 +853,12 @@ fn model_description_of_the_lag_is_sound() {
         "{xml}"
     );
     assert!(xml.contains("derivative=\"3\""));
-    assert!(xml.contains(fmi2_export::xml::guid::<Lag>()));
-    // The GUID follows the interface: rendered once per process, the same string afterwards.
-    assert!(std::ptr::eq(
-        fmi2_export::xml::guid::<Lag>(),
-        fmi2_export::xml::guid::<Lag>()
-    ));
+    let guid = fmi2_export::xml::guid::<Lag>();
+    assert!(xml.contains(&format!("guid=\"{guid}\"")), "{xml}");
+    // The GUID follows the interface: the remembered value is the rendered one.
+    assert_eq!(guid, fmi2_export::xml::guid::<Lag>());
+    assert_eq!(guid.as_str().len(), 38);
+    assert!(guid.as_str().starts_with('{') && guid.as_str().ends_with('}'));
     fmi2_export::testing::check_start_values::<Lag>().unwrap();
 }
 

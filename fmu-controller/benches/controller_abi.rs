@@ -70,8 +70,9 @@ fn abi_step(c: &mut Criterion) {
 fn abi_instantiate(c: &mut Criterion) {
     let log = fmi2_export::testing::LogRecorder::default();
     let callbacks = log.callbacks();
-    let guid = std::ffi::CString::new(fmi2_export::xml::guid::<it2flc_controller::Controller>())
-        .expect("a GUID has no NUL");
+    let guid =
+        std::ffi::CString::new(fmi2_export::xml::guid::<it2flc_controller::Controller>().as_str())
+            .expect("a GUID has no NUL");
     c.bench_function(
         "controller fmi2Instantiate + fmi2FreeInstance via C ABI",
         |b| {

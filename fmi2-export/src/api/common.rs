@@ -75,7 +75,7 @@ pub unsafe fn instantiate<M: Fmi2Model>(
         let guid = xml::guid::<M>();
         // SAFETY: null or a valid C string per contract.
         match unsafe { c_str(fmu_guid) } {
-            Some(g) if g == guid => {}
+            Some(g) if g == guid.as_str() => {}
             Some(g) => {
                 return fail(format!(
                     "GUID {g} does not match this FMU's GUID {guid}: the modelDescription.xml \

@@ -175,8 +175,8 @@ fn serialized<'a, M: Fmi2Model>(
     saved: &'a mut SavedState<M>,
 ) -> CallResult<&'a [u8]> {
     if saved.serialized.is_none() {
-        let bytes =
-            fmu_state::serialize(&saved.model, &saved.layer, inst.guid).map_err(Failure::error)?;
+        let bytes = fmu_state::serialize(&saved.model, &saved.layer, inst.guid.as_str())
+            .map_err(Failure::error)?;
         saved.serialized = Some(bytes);
     }
     Ok(saved.serialized.as_deref().unwrap_or(&[]))
@@ -261,8 +261,8 @@ pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
                     return Err(Failure::error("argument serializedState is NULL"));
                 }
                 let data = slice(bytes as *const u8, size, "serializedState")?;
-                let (model, layer) =
-                    fmu_state::deserialize::<M>(data, inst.guid).map_err(Failure::error)?;
+                let (model, layer) = fmu_state::deserialize::<M>(data, inst.guid.as_str())
+                    .map_err(Failure::error)?;
                 if layer.model_exchange != (inst.interface == Interface::ModelExchange) {
                     return Err(Failure::error(
                         "the serialized state belongs to the other interface (Model Exchange vs Co-Simulation)",

@@ -175,7 +175,7 @@ pub fn callbacks(log: &Log) -> Fmi2CallbackFunctions {
 
 /// The GUID the layer expects.
 pub fn guid() -> CString {
-    CString::new(fmi2_export::xml::guid::<Lag>()).unwrap()
+    CString::new(fmi2_export::xml::guid::<Lag>().as_str()).unwrap()
 }
 
 /// An instance of the lag of the given type, logging into `log`.
