@@ -246,6 +246,24 @@ impl System {
             .ok_or_else(|| Error::config("parameter", format!("no FMU named \"{f}\"")))?;
         resolve_parameter(&self.fmus, fi, v)
     }
+
+    /// What the FMU of `fmu.variable` says of the variable: an error names the FMU or the
+    /// variable that is missing.
+    pub fn variable(&self, path: &str) -> Result<&VarInfo> {
+        let (f, v) = path.split_once('.').ok_or_else(|| {
+            Error::config(
+                "variable",
+                format!("\"{path}\" is not of the form fmu.variable"),
+            )
+        })?;
+        let fi = self
+            .config
+            .fmu
+            .iter()
+            .position(|x| x.name == f)
+            .ok_or_else(|| Error::config("variable", format!("no FMU named \"{f}\"")))?;
+        self.fmus[fi].var(v)
+    }
 }
 
 fn resolve_parameter(fmus: &[Arc<FmuArchive>], fi: usize, name: &str) -> Result<ParamHandle> {

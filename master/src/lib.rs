@@ -5,6 +5,7 @@ pub mod experiments;
 pub mod isolate;
 pub mod objectives;
 pub mod paper_system;
+pub mod problem;
 pub mod reference;
 pub mod report;
 pub use cosim::{Error, Result, error, fmu, logcapture, output};
