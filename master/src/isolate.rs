@@ -21,8 +21,9 @@
 //! (the committed `modelDescription/*.xml`, compiled in). A system with any other FMU is
 //! evaluated in workers unless `--in-process` says otherwise.
 //!
-//! It lives in `master`, not `cosim`: the worker applies the master's early-stop rule (the
-//! running ITAE of [`crate::objectives`]) inside the child, where stopping saves the steps.
+//! It lives in `master`, not `cosim`: the worker applies the problem's early-stop rule
+//! ([`crate::problem::StopRule`], plain data sent with each run) inside the child, where
+//! stopping saves the steps.
 
 use std::cell::RefCell;
 use std::collections::VecDeque;
@@ -40,8 +41,7 @@ use fmi::fmi2::schema::{Causality, Fmi2ModelDescription};
 use serde::{Deserialize, Serialize, de::DeserializeOwned};
 
 use crate::error::{Error, Result};
-use crate::experiments::evaluator::early_stop_observer;
-use crate::objectives::ObjectiveColumns;
+use crate::problem::StopRule;
 
 /// Where closed loops run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -192,8 +192,8 @@ pub enum Request {
     Run {
         /// Parameter overrides by `fmu.variable`.
         overrides: Vec<(String, WireValue)>,
-        /// The f1 early-stop limit (bits of an f64).
-        early_stop_f1: Option<u64>,
+        /// The early-stop rule (its floats as bits).
+        early_stop: Option<StopRule>,
         /// Stream every row and the FMUs' messages (to locate a crash).
         trace: bool,
     },
@@ -437,11 +437,10 @@ pub fn worker_main() -> Result<()> {
     write_frame(&mut output, &Reply::Ready, &[]).map_err(pipe)?;
     let mut columns = vec!["time".to_string()];
     columns.extend(system.columns().iter().cloned());
-    let objective_columns = ObjectiveColumns::find(&columns);
     while let Some((request, _)) = read_frame::<Request>(&mut input).map_err(pipe)? {
         let Request::Run {
             overrides,
-            early_stop_f1,
+            early_stop,
             trace,
         } = request
         else {
@@ -463,15 +462,11 @@ pub fn worker_main() -> Result<()> {
                 Err(e) => refused = Some(e.to_string()),
             }
         }
-        let limit = early_stop_f1.map(f64::from_bits);
-        let early_stop = match (limit, objective_columns) {
-            (None, _) => None,
-            (Some(l), Some(c)) => Some((c, l)),
-            (Some(_), None) => {
-                refused = Some("the early stop needs q_i, q_ref_i and tau_i recorded".into());
-                None
-            }
-        };
+        if let Some(rule) = &early_stop
+            && let Err(why) = rule.check_columns(columns.len())
+        {
+            refused = Some(why);
+        }
         if let Some(why) = refused {
             write_frame(&mut output, &Reply::Refused(why), &[]).map_err(pipe)?;
             continue;
@@ -479,7 +474,7 @@ pub fn worker_main() -> Result<()> {
         if trace {
             cosim::logcapture::set_echo(true);
         }
-        let mut stop = early_stop.map(|(c, l)| early_stop_observer(c, l));
+        let mut stop = early_stop.as_ref().map(StopRule::observer);
         let mut stream_error = None;
         let run = runner.run(&settings, &mut |k, row| {
             if trace && stream_error.is_none() {
@@ -825,7 +820,7 @@ impl Isolation {
     fn request(
         &self,
         settings: &[(ParamHandle, ParamValue)],
-        early_stop_f1: Option<f64>,
+        early_stop: Option<&StopRule>,
         trace: bool,
     ) -> Result<Request> {
         let mut overrides = Vec::with_capacity(settings.len());
@@ -847,7 +842,7 @@ impl Isolation {
         }
         Ok(Request::Run {
             overrides,
-            early_stop_f1: early_stop_f1.map(f64::to_bits),
+            early_stop: early_stop.cloned(),
             trace,
         })
     }
@@ -934,9 +929,9 @@ impl Isolation {
     pub fn run(
         &self,
         settings: &[(ParamHandle, ParamValue)],
-        early_stop_f1: Option<f64>,
+        early_stop: Option<&StopRule>,
     ) -> Result<RunResult> {
-        let request = self.request(settings, early_stop_f1, false)?;
+        let request = self.request(settings, early_stop, false)?;
         let (lost, mut lines) = match self.attempt(&request)? {
             Ok(run) => return Ok(run),
             Err((lost, _, lines)) => (lost, lines),
@@ -946,7 +941,7 @@ impl Isolation {
         let mut first = self.describe(&lost);
         if let Lost::Died(..) = lost {
             // Repeat the run in a fresh worker, streaming rows, to find the step of the crash.
-            let traced = self.request(settings, early_stop_f1, true)?;
+            let traced = self.request(settings, early_stop, true)?;
             match self.attempt(&traced)? {
                 Ok(_) => first.push_str(" (a traced re-run did not crash)"),
                 Err((again, r, l)) => {

@@ -1,4 +1,5 @@
 //! # master: an FMI 2.0 co-simulation master for the paper's closed loop and beyond
+pub mod artifacts;
 pub mod bench;
 pub mod direct;
 pub mod experiments;

@@ -19,8 +19,6 @@ use master::paper_system::PAPER_SYSTEM;
 use master::{Error, Result, output};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-mod cli;
-
 /// `println!` that ends the process quietly when its reader has gone (`master ... | head`), as
 /// command-line tools do, instead of panicking on the broken pipe. Result files are written
 /// before anything is printed, so nothing is lost.
@@ -36,6 +34,8 @@ macro_rules! say {
         }
     }};
 }
+
+mod cli;
 
 /// FMI 2.0 co-simulation master for the PID-type IT2 fuzzy controller and the Delta robot
 /// (Lu & Liu 2016). Without --system it runs the paper's closed loop: the controller FMU
@@ -194,6 +194,15 @@ enum Command {
         resume: bool,
         #[command(flatten)]
         robust: RobustArgs,
+        /// Tune the problem of this file instead of the paper's (docs/problems.md): its
+        /// variables, objectives, constraints and early stop, on its system (or --system, or
+        /// the embedded loop). E.g. master/problems/paper.toml.
+        #[arg(long = "problem", value_name = "FILE",
+              conflicts_with_all = ["alpha", "ku", "resume", "scenarios"])]
+        problem_file: Option<PathBuf>,
+        /// File-name prefix of a problem's results (default: the problem file's name).
+        #[arg(long, value_name = "NAME", requires = "problem_file", value_parser = cli::label)]
+        label: Option<String>,
     },
     /// Score the gain vectors of a candidates file (header Kp,Kd,Ki,Ka) as `tune` does and write
     /// them with f1, f2, violation, status (ok / stopped_early / failed) and the FMU's message;
@@ -582,6 +591,12 @@ fn with_pool(
         Evaluator::new(Arc::clone(&system), None)?,
         Evaluator::new(system, Some(master::experiments::tune::LIMITS[0]))?,
     );
+    in_pool(run, |common| f(&evaluators, common))
+}
+
+/// Runs `f` in the thread pool of `--threads`, with Ctrl-C setting the cancel flag and the
+/// output folder made; the workers of isolated runs are stopped at the end.
+fn in_pool(run: &RunArgs, f: impl FnOnce(&Common) -> Result<bool> + Send) -> Result<bool> {
     let cancel = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&cancel);
     let _ = ctrlc::set_handler(move || {
@@ -604,7 +619,7 @@ fn with_pool(
     let pool = builder
         .build()
         .map_err(|e| Error::config("--threads", e.to_string()))?;
-    let result = pool.install(|| f(&evaluators, &common));
+    let result = pool.install(|| f(&common));
     pool.broadcast(|_| master::isolate::stop_this_threads_workers());
     result
 }
@@ -860,6 +875,47 @@ fn tune_with(
     };
     print_tune(&t, common)?;
     Ok(t)
+}
+
+/// `tune --problem FILE`: the problem and its system are read and checked before anything
+/// runs.
+fn tune_problem(run: &RunArgs, nsga: &NsgaArgs, path: &Path, label: Option<&str>) -> Result<bool> {
+    master::logcapture::install();
+    master::logcapture::set_echo(run.system.verbose);
+    let problem = master::problem::Problem::from_file(path)?;
+    let mut config =
+        cli::tune_problem::system_config(&problem, run.system.system.as_deref(), || {
+            load_system(&run.system)
+        })?;
+    if problem.system.is_some() {
+        config.apply(&run.system.overrides)?;
+        if let Some(a) = run.system.algorithm {
+            config.algorithm = a;
+        }
+    }
+    let prepared = cli::tune_problem::prepare(problem, config)?;
+    set_isolation(&run.system)?;
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+    let settings = master::experiments::problem_tune::Settings {
+        label: label
+            .map(str::to_string)
+            .or(stem)
+            .unwrap_or_else(|| "problem".into()),
+        pop: nsga.pop,
+        generations: nsga.generations,
+        seed: nsga.seed,
+    };
+    in_pool(run, |common| {
+        let bar = cli::tune_problem::Bar::new(common.progress);
+        cli::tune_problem::run(
+            &prepared,
+            &settings,
+            !nsga.no_early_stop,
+            &common.out_dir,
+            &bar,
+            common.cancel.clone(),
+        )
+    })
 }
 
 /// alpha and Ku of `evaluate` and `ask`: as given, else the paper's 0.5 and 44.
@@ -1301,10 +1357,18 @@ fn main() -> ExitCode {
         Command::Tune {
             run,
             nsga,
+            problem_file: Some(path),
+            label,
+            ..
+        } => tune_problem(run, nsga, path, label.as_deref()),
+        Command::Tune {
+            run,
+            nsga,
             alpha,
             ku,
             resume,
             robust,
+            ..
         } => with_pool(run, |e, c| {
             let set = scenario_set(robust)?;
             tune_with(e, nsga, *alpha, *ku, *resume, set.as_ref(), c).map(|t| !t.cancelled)

@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use cosim::runner::{RunResult, System};
+use cosim::runner::{RunResult, StepControl, System};
 use cosim::system::{RecordConfig, SystemConfig};
 
 /// Samples at `t >= after - AFTER_TOLERANCE` count as after (a grid time may be a rounding
@@ -462,6 +462,26 @@ impl Problem {
         })
     }
 
+    /// A short fingerprint of what candidates are scored on: the variables, criteria and early
+    /// stop, and the system's text (16 hex digits of FNV-1a 64 over their JSON; it detects
+    /// mistakes, it is not a cryptographic hash).
+    pub fn fingerprint(&self, system_text: &str) -> String {
+        let text = serde_json::to_string(&(
+            &self.variables,
+            &self.objectives,
+            &self.constraints,
+            &self.early_stop,
+            system_text,
+        ))
+        .unwrap_or_default();
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in text.bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        format!("{h:016x}")
+    }
+
     /// Number of constraints as the optimiser sees them: one per bound of an objective or a
     /// constraint.
     pub fn n_constraints(&self) -> usize {
@@ -756,15 +776,15 @@ fn criterion(
 // ---- measuring -----------------------------------------------------------------------------
 
 /// What a signal is compared with, resolved.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 enum Target {
     None,
-    Value(f64),
+    Value(#[serde(with = "f64_bits")] f64),
     Column(usize),
 }
 
 /// One signal of a criterion, resolved to columns.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 struct Term {
     signal: usize,
     reference: Target,
@@ -785,11 +805,16 @@ impl Term {
 }
 
 /// A criterion resolved to columns.
-#[derive(Clone, Debug, PartialEq)]
+///
+/// It crosses to a worker process as JSON with every float as its bits, so that the worker
+/// measures exactly what this process would.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ResolvedCriterion {
     measure: Measure,
     terms: Vec<Term>,
+    #[serde(with = "f64_bits")]
     after: f64,
+    #[serde(with = "option_f64_bits")]
     band: Option<f64>,
 }
 
@@ -924,6 +949,119 @@ impl RunningIntegral {
             self.value += 0.5 * (t - t0) * (y0 + y);
         }
         self.last = Some((t, y));
+    }
+}
+
+/// The early-stop rule of a problem, resolved to a system's columns: plain data that a worker
+/// process takes with each run (docs/problems.md, "Scoring").
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StopRule {
+    criterion: ResolvedCriterion,
+    /// A run stops at the first row where the running value is above this.
+    #[serde(with = "f64_bits")]
+    pub above: f64,
+}
+
+impl StopRule {
+    /// The paper's early stop (docs/model.md 3.4): the running ITAE of the errors of the
+    /// `(signal, reference)` column pairs, summed, above `above`.
+    pub fn itae_of_columns(pairs: &[(usize, usize)], above: f64) -> StopRule {
+        StopRule {
+            criterion: ResolvedCriterion {
+                measure: Measure::Itae,
+                terms: pairs
+                    .iter()
+                    .map(|&(signal, reference)| Term {
+                        signal,
+                        reference: Target::Column(reference),
+                        held: false,
+                    })
+                    .collect(),
+                after: f64::NEG_INFINITY,
+                band: None,
+            },
+            above,
+        }
+    }
+
+    /// Refuses a rule that reads a column past `n_columns` (a rule of another system).
+    pub fn check_columns(&self, n_columns: usize) -> std::result::Result<(), String> {
+        let c = &self.criterion;
+        let widest = c
+            .terms
+            .iter()
+            .map(|t| match t.reference {
+                Target::Column(r) => t.signal.max(r),
+                _ => t.signal,
+            })
+            .max()
+            .unwrap_or(0);
+        if widest >= n_columns || !c.measure.never_decreases() {
+            return Err(format!(
+                "the early-stop rule reads column {widest} of a run with {n_columns} columns, \
+                 or does not measure an integral"
+            ));
+        }
+        Ok(())
+    }
+
+    /// The same rule with another bound (a scenario's share of an aggregate's bound).
+    pub fn with_above(&self, above: f64) -> StopRule {
+        StopRule {
+            criterion: self.criterion.clone(),
+            above,
+        }
+    }
+
+    /// The observer of a run: stops once the running value passes the bound.
+    pub fn observer(&self) -> impl FnMut(usize, &[f64]) -> StepControl + use<> {
+        let mut running = self.criterion.running();
+        let above = self.above;
+        move |_, row| {
+            running.push(row);
+            if running.value > above {
+                StepControl::Stop
+            } else {
+                StepControl::Continue
+            }
+        }
+    }
+}
+
+impl Resolved {
+    /// The early-stop rule of `problem` (of which this is the resolution), if it has one.
+    pub fn stop_rule(&self, problem: &Problem) -> Option<StopRule> {
+        let stop = problem.early_stop.as_ref()?;
+        Some(StopRule {
+            criterion: self.objectives.get(stop.objective)?.clone(),
+            above: stop.above,
+        })
+    }
+}
+
+/// Serde of an f64 as its bits (exact through JSON).
+mod f64_bits {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_u64(x.to_bits())
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        u64::deserialize(d).map(f64::from_bits)
+    }
+}
+
+/// Serde of an optional f64 as its bits.
+mod option_f64_bits {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(x: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+        x.map(f64::to_bits).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+        Option::<u64>::deserialize(d).map(|b| b.map(f64::from_bits))
     }
 }
 

@@ -10,7 +10,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::error::{Error, Result};
 use crate::isolate::{self, Isolation};
-use crate::objectives::{self, ItaeAccumulator, ObjectiveColumns, Objectives};
+use crate::objectives::{self, ObjectiveColumns, Objectives};
+use crate::problem::{Measured, Resolved, StopRule};
 use cosim::runner::{ParamHandle, ParamValue, RunResult, Runner, StepControl, System};
 
 /// One evaluation's outcome.
@@ -43,12 +44,16 @@ pub struct Counters {
     pub steps: AtomicUsize,
 }
 
-/// Evaluates settings of the paper's system.
+/// Evaluates settings of a system: the paper's objectives ([`Evaluator::evaluate`], for a
+/// system that records q_i, q_ref_i and tau_i) or a problem's ([`Evaluator::evaluate_problem`]).
 pub struct Evaluator {
     system: Arc<System>,
-    columns: ObjectiveColumns,
-    /// Stop a run as soon as its running ITAE exceeds this (the paper's f1 <= 10).
+    /// The paper's columns, if the system records them.
+    columns: Option<ObjectiveColumns>,
+    /// The paper's f1 early-stop limit, if the early stop is the paper's (for run identities).
     pub early_stop_f1: Option<f64>,
+    /// Stop a run as soon as this rule says so (the paper's: running ITAE above f1 <= 10).
+    early_stop: Option<StopRule>,
     /// What happened so far.
     pub counters: Counters,
     /// Worker processes instead of this process's runners (see [`crate::isolate`]).
@@ -71,29 +76,13 @@ pub struct FailureReason {
 /// Examples kept per failure kind.
 const FAILURE_EXAMPLES: usize = 3;
 
-/// The observer of the f1 early stop: stops once the running ITAE of the rows passes `limit`.
-pub(crate) fn early_stop_observer(
-    c: ObjectiveColumns,
-    limit: f64,
-) -> impl FnMut(usize, &[f64]) -> StepControl {
-    let mut itae = ItaeAccumulator::default();
-    move |_, row| {
-        let e: f64 = (0..3).map(|i| (row[c.q_ref[i]] - row[c.q[i]]).abs()).sum();
-        itae.push(row[0], e);
-        if itae.value > limit {
-            StepControl::Stop
-        } else {
-            StepControl::Continue
-        }
-    }
-}
-
 thread_local! {
     static RUNNERS: RefCell<Vec<(usize, Runner)>> = const { RefCell::new(Vec::new()) };
 }
 
 impl Evaluator {
-    /// An evaluator of `system`, which must record q_i, q_ref_i and tau_i.
+    /// An evaluator of the paper's objectives on `system`, which must record q_i, q_ref_i and
+    /// tau_i, stopping a run once its running ITAE passes `early_stop_f1`.
     pub fn new(system: Arc<System>, early_stop_f1: Option<f64>) -> Result<Self> {
         let mut columns = vec!["time".to_string()];
         columns.extend(system.columns().iter().cloned());
@@ -103,11 +92,34 @@ impl Evaluator {
                 "the system must record q_i, q_ref_i and tau_i (i = 1..3)",
             )
         })?;
+        let pairs: Vec<(usize, usize)> = (0..3).map(|i| (columns.q[i], columns.q_ref[i])).collect();
+        let early_stop = early_stop_f1.map(|limit| StopRule::itae_of_columns(&pairs, limit));
         Ok(Evaluator {
             isolation: isolate::for_system(&system)?,
             system,
-            columns,
+            columns: Some(columns),
             early_stop_f1,
+            early_stop,
+            counters: Counters::default(),
+            failures: Mutex::new(Vec::new()),
+        })
+    }
+
+    /// An evaluator of any problem on `system` ([`Evaluator::evaluate_problem`]), with the
+    /// problem's early-stop rule.
+    pub fn for_problem(system: Arc<System>, early_stop: Option<StopRule>) -> Result<Self> {
+        let mut columns = vec!["time".to_string()];
+        columns.extend(system.columns().iter().cloned());
+        if let Some(rule) = &early_stop {
+            rule.check_columns(columns.len())
+                .map_err(|e| Error::config(&system.config().origin.label, e))?;
+        }
+        Ok(Evaluator {
+            isolation: isolate::for_system(&system)?,
+            columns: ObjectiveColumns::find(&columns),
+            system,
+            early_stop_f1: None,
+            early_stop,
             counters: Counters::default(),
             failures: Mutex::new(Vec::new()),
         })
@@ -188,14 +200,17 @@ impl Evaluator {
         }
     }
 
-    /// One run of `settings`, in process or in a worker, with the early stop at `limit`.
-    fn run(&self, settings: &[(ParamHandle, ParamValue)], limit: Option<f64>) -> Result<RunResult> {
+    /// One run of `settings`, in process or in a worker, with the early stop `stop`.
+    fn run(
+        &self,
+        settings: &[(ParamHandle, ParamValue)],
+        stop: Option<&StopRule>,
+    ) -> Result<RunResult> {
         if let Some(isolation) = &self.isolation {
-            return isolation.run(settings, limit);
+            return isolation.run(settings, stop);
         }
-        let c = self.columns;
-        self.with_runner(|r| match limit {
-            Some(limit) => r.run(settings, &mut early_stop_observer(c, limit)),
+        self.with_runner(|r| match stop {
+            Some(rule) => r.run(settings, &mut rule.observer()),
             None => r.run(settings, &mut |_, _| StepControl::Continue),
         })
     }
@@ -207,9 +222,24 @@ impl Evaluator {
 
     /// Evaluates `settings`: objectives of the run, early stop when the ITAE limit is passed.
     pub fn evaluate(&self, settings: &[(ParamHandle, ParamValue)]) -> Outcome {
-        let c = self.columns;
+        let Some(c) = self.columns else {
+            let why = "the system does not record q_i, q_ref_i and tau_i (i = 1..3)";
+            return Outcome {
+                objectives: Objectives {
+                    f1: f64::INFINITY,
+                    f2: f64::INFINITY,
+                    rmse: [f64::INFINITY; 3],
+                    rows: 0,
+                },
+                complete: false,
+                stopped_early: false,
+                failure: Some(why.into()),
+                fraction: 0.0,
+                max_abs_error: f64::INFINITY,
+            };
+        };
         let total_rows = self.system.config().n_steps() + 1;
-        let run = self.run(settings, self.early_stop_f1);
+        let run = self.run(settings, self.early_stop.as_ref());
         self.counters.evaluations.fetch_add(1, Ordering::Relaxed);
         let run = match run {
             Ok(run) => run,
@@ -252,4 +282,63 @@ impl Evaluator {
             max_abs_error,
         }
     }
+
+    /// Evaluates `settings` on the problem resolved as `resolved`: its criteria on the rows the
+    /// run recorded (`None` if the run failed), with the evaluator's early stop.
+    pub fn evaluate_problem(
+        &self,
+        settings: &[(ParamHandle, ParamValue)],
+        resolved: &Resolved,
+    ) -> ProblemOutcome {
+        let total_rows = self.system.config().n_steps() + 1;
+        let run = self.run(settings, self.early_stop.as_ref());
+        self.counters.evaluations.fetch_add(1, Ordering::Relaxed);
+        let run = match run {
+            Ok(run) => run,
+            Err(e) => {
+                self.counters.failures.fetch_add(1, Ordering::Relaxed);
+                self.record_failure(settings, &e.to_string());
+                return ProblemOutcome {
+                    measured: None,
+                    stopped_early: false,
+                    failure: Some(e.to_string()),
+                    fraction: 0.0,
+                    rows: 0,
+                };
+            }
+        };
+        self.counters
+            .steps
+            .fetch_add(run.n_rows(), Ordering::Relaxed);
+        if run.stopped_by_observer {
+            self.counters.early_stops.fetch_add(1, Ordering::Relaxed);
+        }
+        let failure = run.error.as_ref().map(|e| e.to_string());
+        if let Some(e) = &failure {
+            self.counters.failures.fetch_add(1, Ordering::Relaxed);
+            self.record_failure(settings, e);
+        }
+        ProblemOutcome {
+            measured: failure.is_none().then(|| resolved.measure(&run)),
+            stopped_early: run.stopped_by_observer,
+            failure,
+            fraction: run.n_rows() as f64 / total_rows as f64,
+            rows: run.n_rows(),
+        }
+    }
+}
+
+/// One evaluation of a problem's criteria.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProblemOutcome {
+    /// The criteria on the rows recorded; `None` if the run failed.
+    pub measured: Option<Measured>,
+    /// Stopped by the early-stop rule.
+    pub stopped_early: bool,
+    /// Why the simulation failed.
+    pub failure: Option<String>,
+    /// Share of the communication points simulated, in [0, 1].
+    pub fraction: f64,
+    /// Rows recorded.
+    pub rows: usize,
 }

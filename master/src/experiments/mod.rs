@@ -14,6 +14,7 @@ pub mod asktell;
 pub mod baseline;
 pub mod batch;
 pub mod evaluator;
+pub mod problem_tune;
 pub mod report;
 pub mod robustness;
 pub mod scenarios;
@@ -29,6 +30,25 @@ use crate::output;
 use cosim::runner::{ParamHandle, ParamValue};
 
 pub use evaluator::{Evaluator, Outcome};
+
+/// How an experiment reports its progress (the command line draws a bar).
+pub trait Progress: Sync {
+    /// A phase of `len` steps begins.
+    fn start(&self, len: u64, what: &str);
+    /// `n` steps are done.
+    fn inc(&self, n: u64);
+    /// The phase is over.
+    fn finish(&self);
+}
+
+/// No progress report.
+pub struct Silent;
+
+impl Progress for Silent {
+    fn start(&self, _: u64, _: &str) {}
+    fn inc(&self, _: u64) {}
+    fn finish(&self) {}
+}
 
 /// Settings shared by the experiments.
 #[derive(Clone, Debug)]

@@ -31,6 +31,18 @@ pub fn count(lo: usize) -> impl Fn(&str) -> Result<usize, String> + Clone + Send
     }
 }
 
+/// A file-name prefix: letters, digits, `_` and `-`, 1 to 64 of them.
+pub fn label(s: &str) -> Result<String, String> {
+    let fine = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-';
+    if !s.is_empty() && s.len() <= 64 && s.chars().all(fine) {
+        Ok(s.to_string())
+    } else {
+        Err(format!(
+            "{s:?}: a label is 1 to 64 letters, digits, '_' or '-' (it names files)"
+        ))
+    }
+}
+
 /// The cores of this machine (1 if unknown).
 pub fn cores() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
@@ -93,3 +105,5 @@ pub fn run_timeout(s: &str) -> Result<f64, String> {
         ))
     }
 }
+
+pub mod tune_problem;

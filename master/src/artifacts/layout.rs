@@ -1,0 +1,47 @@
+//! The names of the files in an output folder.
+
+use std::path::{Path, PathBuf};
+
+/// An output folder.
+#[derive(Clone, Debug)]
+pub struct Layout {
+    dir: PathBuf,
+}
+
+impl Layout {
+    /// The output folder `dir`.
+    pub fn new(dir: impl Into<PathBuf>) -> Self {
+        Layout { dir: dir.into() }
+    }
+
+    /// The folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// The feasible Pareto set of tuning `label`: variables, objectives, constraints by name.
+    pub fn pareto_csv(&self, label: &str) -> PathBuf {
+        self.dir.join(format!("{label}_pareto.csv"))
+    }
+
+    /// The summary of tuning `label`.
+    pub fn summary_json(&self, label: &str) -> PathBuf {
+        self.dir.join(format!("{label}_summary.json"))
+    }
+
+    /// The front of tuning `label` in its first two objectives.
+    pub fn front_svg(&self, label: &str) -> PathBuf {
+        self.dir.join(format!("{label}_front.svg"))
+    }
+
+    /// The hypervolume per generation of tuning `label`.
+    pub fn hypervolume_csv(&self, label: &str) -> PathBuf {
+        self.dir.join(format!("{label}_hypervolume.csv"))
+    }
+
+    /// The recorded signals of point `point` (`min_<objective>`, `compromise`) of tuning
+    /// `label` in a full run.
+    pub fn response_csv(&self, label: &str, point: &str) -> PathBuf {
+        self.dir.join(format!("{label}_response_{point}.csv"))
+    }
+}

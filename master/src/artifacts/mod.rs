@@ -1,0 +1,11 @@
+//! The one reader and writer of an output folder: its layout (every file name once, in
+//! [`layout`]) and the CSV, JSON and SVG files of each experiment's result. The experiments
+//! compute and return data; they never name or write a file.
+//!
+//! Today it holds the files of a tuning through a problem file ([`problem_tune`]); the paper's
+//! experiments still write their own files and move here next.
+
+pub mod layout;
+pub mod problem_tune;
+
+pub use layout::Layout;

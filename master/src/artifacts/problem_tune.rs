@@ -1,0 +1,146 @@
+//! The files of a tuning through a problem file (docs/problems.md, "Results"): the Pareto set
+//! with the variables, objectives and constraints by name as columns, the summary with the
+//! problem and its fingerprint, the front in the first two objectives, the hypervolume per
+//! generation, and the recorded signals of the chosen points.
+
+use serde_json::{Map, Value, json};
+
+use super::Layout;
+use crate::error::Result;
+use crate::experiments::problem_tune::{Point, Tuning};
+use crate::output;
+use crate::problem::Problem;
+use crate::report::plot::{Plot, Series};
+use cosim::runner::RunResult;
+use cosim::system::SystemConfig;
+
+/// The column names of a point: variables, objectives, constraints.
+fn point_columns(problem: &Problem) -> Vec<String> {
+    let variables = problem.variables.iter().map(|v| v.name.clone());
+    let criteria = problem.objectives.iter().chain(&problem.constraints);
+    variables.chain(criteria.map(|c| c.name.clone())).collect()
+}
+
+fn point_values(p: &Point) -> impl Iterator<Item = f64> + '_ {
+    p.x.iter().chain(&p.f).chain(&p.constraints).copied()
+}
+
+/// A point as an object keyed by the names of [`point_columns`].
+fn named(problem: &Problem, p: &Point) -> Value {
+    let map: Map<String, Value> = point_columns(problem)
+        .into_iter()
+        .zip(point_values(p))
+        .map(|(n, v)| (n, json!(v)))
+        .collect();
+    Value::Object(map)
+}
+
+/// Writes every file of `tuning` (of `problem`, with fingerprint `fingerprint`) into
+/// `layout`; `runs` are the full runs of its chosen points, on a system of configuration
+/// `config`. A chosen point that this tuning does not have (no compromise) leaves no response
+/// file of an earlier run behind.
+pub fn write(
+    layout: &Layout,
+    problem: &Problem,
+    fingerprint: &str,
+    config: &SystemConfig,
+    tuning: &Tuning,
+    runs: &[(String, RunResult)],
+) -> Result<()> {
+    let label = &tuning.settings.label;
+    let columns = point_columns(problem);
+    let data: Vec<f64> = tuning.pareto.iter().flat_map(point_values).collect();
+    output::write_csv(&layout.pareto_csv(label), &columns, &data)?;
+
+    if !tuning.hypervolume.is_empty() {
+        let rows: Vec<f64> = tuning
+            .hypervolume
+            .iter()
+            .enumerate()
+            .flat_map(|(g, v)| [(g + 1) as f64, *v])
+            .collect();
+        output::write_csv(
+            &layout.hypervolume_csv(label),
+            &["generation".to_string(), "hypervolume".to_string()],
+            &rows,
+        )?;
+    }
+
+    if problem.objectives.len() >= 2 {
+        let (a, b) = (&problem.objectives[0].name, &problem.objectives[1].name);
+        let mut front = Plot {
+            title: format!("Pareto front ({label}, {} points)", tuning.pareto.len()),
+            x_label: format!("{a} ({})", problem.objectives[0].measure.name()),
+            y_label: format!("{b} ({})", problem.objectives[1].measure.name()),
+            ..Default::default()
+        };
+        front.series.push(Series::points(
+            "feasible Pareto points",
+            tuning.pareto.iter().map(|p| p.f[0]).collect(),
+            tuning.pareto.iter().map(|p| p.f[1]).collect(),
+        ));
+        if let Some(c) = &tuning.compromise {
+            front
+                .series
+                .push(Series::points("compromise", vec![c.f[0]], vec![c.f[1]]));
+        }
+        output::write_atomic(&layout.front_svg(label), front.to_svg().as_bytes())?;
+    }
+
+    // The responses: time and every signal and variable reference the problem names.
+    let recorded = problem.recorded_variables();
+    let column_of = |var: &str| {
+        config
+            .record
+            .iter()
+            .find(|r| r.var == var)
+            .map(|r| r.column.clone().unwrap_or_else(|| r.var.clone()))
+    };
+    let mut names = vec!["min_".to_string() + &problem.objectives[0].name];
+    names.extend(
+        problem
+            .objectives
+            .iter()
+            .skip(1)
+            .map(|o| format!("min_{}", o.name)),
+    );
+    names.push("compromise".into());
+    for name in &names {
+        let path = layout.response_csv(label, name);
+        let Some((_, run)) = runs.iter().find(|(n, _)| n == name) else {
+            let _ = std::fs::remove_file(&path);
+            continue;
+        };
+        let mut header = vec!["time".to_string()];
+        let mut indices = vec![0];
+        for var in &recorded {
+            if let Some(j) = column_of(var).and_then(|c| run.columns.iter().position(|x| *x == c)) {
+                header.push(var.clone());
+                indices.push(j);
+            }
+        }
+        let rows: Vec<f64> = (0..run.n_rows())
+            .flat_map(|k| indices.iter().map(move |&j| run.row(k)[j]))
+            .collect();
+        output::write_csv(&path, &header, &rows)?;
+    }
+
+    let summary = json!({
+        "problem": problem,
+        "fingerprint": fingerprint,
+        "system": config.origin.label,
+        "settings": tuning.settings,
+        "columns": columns,
+        "pareto": tuning.pareto.iter().map(|p| named(problem, p)).collect::<Vec<_>>(),
+        "best": tuning.best.iter().map(|(n, p)| json!({"name": n, "point": named(problem, p)})).collect::<Vec<_>>(),
+        "compromise": tuning.compromise.as_ref().map(|p| named(problem, p)),
+        "hypervolume": tuning.hypervolume,
+        "evaluations": tuning.evaluations,
+        "early_stops": tuning.statistics.early_stops,
+        "failures": tuning.statistics.failures,
+        "steps": tuning.statistics.steps,
+        "cancelled": tuning.cancelled,
+        "failure_reasons": tuning.failure_reasons,
+    });
+    output::write_json(&layout.summary_json(label), &summary)
+}

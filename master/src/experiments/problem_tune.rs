@@ -1,0 +1,347 @@
+//! NSGA-II over the decision variables of a problem file (docs/problems.md), on any system:
+//! each candidate is one closed loop (or fails), scored by the problem's measures and bounds.
+//! Pure: it returns the front and the full runs of its chosen points; `crate::artifacts`
+//! writes them.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::Progress;
+use super::evaluator::{Evaluator, FailureReason};
+use super::tune::{Statistics, Status};
+use crate::error::{Error, Result};
+use crate::problem::{Measured, Problem, Resolved};
+use cosim::runner::{ParamHandle, ParamValue, RunResult};
+
+/// The NSGA-II settings of a tuning.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Settings {
+    /// File-name prefix of the results.
+    pub label: String,
+    /// Population.
+    pub pop: usize,
+    /// Generations.
+    pub generations: usize,
+    /// Seed.
+    pub seed: u64,
+}
+
+/// A candidate's score and how its run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scored {
+    /// The objectives and the constraint violations NSGA-II sees.
+    pub evaluation: optim::problem::Evaluation,
+    /// How the run ended.
+    pub status: Status,
+    /// The FMU's message of a failed run.
+    pub message: Option<String>,
+    /// The run's early stops, failures and steps.
+    pub statistics: Statistics,
+}
+
+/// A problem's fitness on one system: the candidate's parameter values set on top of `fixed`.
+pub struct Fitness<'a> {
+    problem: &'a Problem,
+    resolved: &'a Resolved,
+    evaluator: &'a Evaluator,
+    handles: Vec<ParamHandle>,
+    fixed: Vec<(ParamHandle, ParamValue)>,
+}
+
+impl<'a> Fitness<'a> {
+    /// The fitness of `problem` (resolved on the evaluator's system as `resolved`), with
+    /// parameters `fixed` set in every run before the candidate's.
+    pub fn new(
+        problem: &'a Problem,
+        resolved: &'a Resolved,
+        evaluator: &'a Evaluator,
+        fixed: Vec<(ParamHandle, ParamValue)>,
+    ) -> Result<Self> {
+        let handles = problem
+            .variables
+            .iter()
+            .map(|v| evaluator.parameter(&v.var))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Fitness {
+            problem,
+            resolved,
+            evaluator,
+            handles,
+            fixed,
+        })
+    }
+
+    /// The parameter settings of search-space point `s` (ln of the value on a log scale).
+    pub fn settings(&self, s: &[f64]) -> Vec<(ParamHandle, ParamValue)> {
+        self.settings_of_values(&self.values(s))
+    }
+
+    /// The parameter settings of the parameter values `x`.
+    pub fn settings_of_values(&self, x: &[f64]) -> Vec<(ParamHandle, ParamValue)> {
+        let mut out = self.fixed.clone();
+        out.extend(
+            self.handles
+                .iter()
+                .zip(x)
+                .map(|(h, &v)| (*h, ParamValue::Real(v))),
+        );
+        out
+    }
+
+    /// The parameter values of search-space point `s`.
+    pub fn values(&self, s: &[f64]) -> Vec<f64> {
+        self.problem
+            .variables
+            .iter()
+            .zip(s)
+            .map(|(v, &si)| v.value(si))
+            .collect()
+    }
+
+    /// Scores search-space point `s` by one closed loop.
+    pub fn score(&self, s: &[f64]) -> Scored {
+        let o = self
+            .evaluator
+            .evaluate_problem(&self.settings(s), self.resolved);
+        let evaluation = self
+            .problem
+            .evaluation(o.measured.as_ref(), o.fraction, o.stopped_early);
+        let failed = o.failure.is_some() || !o.measured.as_ref().is_some_and(Measured::is_finite);
+        Scored {
+            evaluation,
+            status: if failed {
+                Status::Failed
+            } else if o.stopped_early {
+                Status::StoppedEarly
+            } else {
+                Status::Ok
+            },
+            message: match (&o.failure, failed) {
+                (Some(why), _) => Some(why.clone()),
+                (None, true) => Some("non-finite objectives".into()),
+                (None, false) => None,
+            },
+            statistics: Statistics {
+                early_stops: usize::from(o.stopped_early),
+                failures: usize::from(failed),
+                steps: o.rows,
+            },
+        }
+    }
+}
+
+struct Search<'a> {
+    fitness: &'a Fitness<'a>,
+    progress: &'a dyn Progress,
+    early_stops: AtomicUsize,
+    failures: AtomicUsize,
+    steps: AtomicUsize,
+}
+
+impl optim::problem::Problem for Search<'_> {
+    fn n_var(&self) -> usize {
+        self.fitness.problem.variables.len()
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        self.fitness
+            .problem
+            .variables
+            .iter()
+            .map(|v| v.search_bounds())
+            .unzip()
+    }
+    fn n_obj(&self) -> usize {
+        self.fitness.problem.objectives.len()
+    }
+    fn n_constr(&self) -> usize {
+        self.fitness.problem.n_constraints()
+    }
+    fn evaluate(&self, s: &[f64]) -> optim::problem::Evaluation {
+        let scored = self.fitness.score(s);
+        self.progress.inc(1);
+        let add = |counter: &AtomicUsize, n| counter.fetch_add(n, Ordering::Relaxed);
+        add(&self.early_stops, scored.statistics.early_stops);
+        add(&self.failures, scored.statistics.failures);
+        add(&self.steps, scored.statistics.steps);
+        scored.evaluation
+    }
+}
+
+/// A point of the front: the parameter values, the objectives, and the constraints' values
+/// from a full run after the tuning.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Point {
+    /// Parameter values, in the order of the problem's variables.
+    pub x: Vec<f64>,
+    /// Objectives, in the problem's order.
+    pub f: Vec<f64>,
+    /// The constraints' values (not violations), in the problem's order.
+    pub constraints: Vec<f64>,
+}
+
+/// The outcome of a tuning.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Tuning {
+    /// The settings.
+    pub settings: Settings,
+    /// The feasible Pareto set, sorted by the first objective, then the others.
+    pub pareto: Vec<Point>,
+    /// The point of least value of each objective, by objective name.
+    pub best: Vec<(String, Point)>,
+    /// The Pareto point nearest the ideal point, each objective scaled to [0, 1] over the front
+    /// (`None` with one objective or an empty front).
+    pub compromise: Option<Point>,
+    /// Hypervolume of the feasible front per generation, when every objective has an upper
+    /// bound (the reference point).
+    pub hypervolume: Vec<f64>,
+    /// Closed loops of the tuning.
+    pub evaluations: usize,
+    /// Their early stops, failures and communication steps.
+    pub statistics: Statistics,
+    /// Cancelled (Ctrl-C) before the last generation.
+    pub cancelled: bool,
+    /// The failures of the tuning's runs, by kind.
+    pub failure_reasons: Vec<FailureReason>,
+}
+
+/// Runs NSGA-II on `fitness`; `post` (the same system, no early stop) runs each Pareto point
+/// once more to the end for its constraints' values. Returns the tuning and the full runs of
+/// its best and compromise points, by name (`min_<objective>`, `compromise`).
+pub fn run(
+    fitness: &Fitness<'_>,
+    post: &Fitness<'_>,
+    settings: &Settings,
+    progress: &dyn Progress,
+    cancel: Arc<AtomicBool>,
+) -> Result<(Tuning, Vec<(String, RunResult)>)> {
+    let problem = fitness.problem;
+    fitness.evaluator.take_failure_reasons();
+    let search = Search {
+        fitness,
+        progress,
+        early_stops: AtomicUsize::new(0),
+        failures: AtomicUsize::new(0),
+        steps: AtomicUsize::new(0),
+    };
+    let uppers: Option<Vec<f64>> = problem.objectives.iter().map(|o| o.upper).collect();
+    let config = optim::nsga2::Nsga2Config {
+        pop_size: settings.pop,
+        n_gen: settings.generations,
+        seed: settings.seed,
+        hv_reference: uppers,
+        ..Default::default()
+    };
+    progress.start(
+        (settings.pop * settings.generations) as u64,
+        &settings.label,
+    );
+    let result = optim::nsga2::Nsga2::new(&search, config)
+        .map_err(|e| Error::config("tune", e.to_string()))?
+        .with_cancel_flag(cancel)
+        .run()
+        .map_err(|e| Error::config("tune", e.to_string()))?;
+    progress.finish();
+    let cancelled = result.termination == optim::nsga2::Termination::Cancelled;
+    if cancelled && result.state.generation == 0 {
+        return Err(Error::config(
+            "tune",
+            "cancelled (Ctrl-C) before the first generation",
+        ));
+    }
+    let mut front: Vec<&optim::problem::Individual> =
+        result.front.iter().filter(|i| i.is_feasible()).collect();
+    front.sort_by(|a, b| {
+        a.f.iter()
+            .zip(&b.f)
+            .map(|(x, y)| x.total_cmp(y))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let full: Vec<Option<Measured>> = front
+        .par_iter()
+        .map(|i| {
+            post.evaluator
+                .evaluate_problem(&post.settings(&i.x), post.resolved)
+                .measured
+        })
+        .collect();
+    let pareto: Vec<Point> = front
+        .iter()
+        .zip(full)
+        .map(|(i, m)| Point {
+            x: fitness.values(&i.x),
+            f: i.f.clone(),
+            constraints: m.map(|m| m.constraints).unwrap_or_default(),
+        })
+        .collect();
+    let statistics = Statistics {
+        early_stops: search.early_stops.load(Ordering::Relaxed),
+        failures: search.failures.load(Ordering::Relaxed),
+        steps: search.steps.load(Ordering::Relaxed),
+    };
+    let best: Vec<(String, Point)> = problem
+        .objectives
+        .iter()
+        .enumerate()
+        .filter_map(|(j, o)| {
+            let p = pareto.iter().min_by(|a, b| a.f[j].total_cmp(&b.f[j]))?;
+            Some((format!("min_{}", o.name), p.clone()))
+        })
+        .collect();
+    let compromise = (problem.objectives.len() > 1)
+        .then(|| compromise_of(&pareto))
+        .flatten();
+    // The responses of the chosen points, in order: each objective's best, the compromise.
+    let chosen: Vec<(String, &Point)> = best
+        .iter()
+        .map(|(n, p)| (n.clone(), p))
+        .chain(compromise.iter().map(|p| ("compromise".to_string(), p)))
+        .collect();
+    let mut runs = Vec::new();
+    for (name, p) in chosen {
+        runs.push((
+            name,
+            post.evaluator.simulate(&post.settings_of_values(&p.x))?,
+        ));
+    }
+    let tuning = Tuning {
+        settings: settings.clone(),
+        pareto,
+        best,
+        compromise,
+        hypervolume: result.state.hv_history.clone(),
+        evaluations: result.state.evaluations,
+        statistics,
+        cancelled,
+        failure_reasons: fitness.evaluator.take_failure_reasons(),
+    };
+    Ok((tuning, runs))
+}
+
+/// The point nearest the ideal point, each objective scaled to [0, 1] over `front`.
+pub fn compromise_of(front: &[Point]) -> Option<Point> {
+    let n = front.first()?.f.len();
+    let range: Vec<(f64, f64)> = (0..n)
+        .map(|j| {
+            front
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                    (lo.min(p.f[j]), hi.max(p.f[j]))
+                })
+        })
+        .collect();
+    let distance = |p: &Point| {
+        p.f.iter()
+            .zip(&range)
+            .map(|(&v, &(lo, hi))| if hi > lo { (v - lo) / (hi - lo) } else { 0.0 })
+            .map(|s| s * s)
+            .sum::<f64>()
+    };
+    front
+        .iter()
+        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+        .cloned()
+}
