@@ -911,10 +911,12 @@ fn tune_problem(run: &RunArgs, nsga: &NsgaArgs, path: &Path, label: Option<&str>
             &prepared,
             &settings,
             !nsga.no_early_stop,
+            &[],
             &common.out_dir,
             &bar,
             common.cancel.clone(),
         )
+        .map(|t| !t.cancelled)
     })
 }
 
@@ -1198,6 +1200,35 @@ fn paper(
     if t_paper.cancelled {
         return Ok(false);
     }
+    // Step 2 at the paper's alpha and Ku with the tracking constraint the paper lacks
+    // (master/problems/paper_usable.toml): every point of its front tracks within 1 deg.
+    let usable =
+        master::problem::Problem::parse(master::problem::PAPER_USABLE, "paper_usable.toml")?;
+    let usable = cli::tune_problem::prepare(usable, e.0.system().config().clone())?;
+    let t_usable = cli::tune_problem::run(
+        &usable,
+        &master::experiments::problem_tune::Settings {
+            label: "it2_usable".into(),
+            pop: nsga.pop,
+            generations: nsga.generations,
+            seed: nsga.seed,
+        },
+        !nsga.no_early_stop,
+        &[
+            ("controller.mode", cosim::runner::ParamValue::Integer(0)),
+            (
+                "controller.alpha",
+                cosim::runner::ParamValue::Real(cfg.alpha),
+            ),
+            ("controller.Ku", cosim::runner::ParamValue::Real(cfg.ku)),
+        ],
+        &common.out_dir,
+        &cli::tune_problem::Bar::new(common.progress),
+        common.cancel.clone(),
+    )?;
+    if t_usable.cancelled {
+        return Ok(false);
+    }
     let (pid, type1) = baseline(
         e,
         nsga,
@@ -1219,6 +1250,7 @@ fn paper(
             sweep: Some(&s),
             it2: Some(&t),
             it2_paper: Some(&t_paper),
+            it2_usable: Some((&usable.problem, &t_usable)),
             type1: Some(&type1),
             pid: Some(&pid),
             robustness: Some(&rob),

@@ -221,6 +221,7 @@ fn paper_writes_every_figure_inline_and_its_numbers_match_the_files() {
         "type-1",
         "Robustness",
         "**Verdict.**",
+        "Step 2 with the tracking constraint the paper lacks",
     ] {
         assert!(report.contains(needle), "report.md lacks {needle}");
     }
@@ -245,6 +246,7 @@ fn paper_writes_every_figure_inline_and_its_numbers_match_the_files() {
         "pid_errors.svg".into(),
         "pid_torques.svg".into(),
         "robustness_f1_ratio.svg".into(),
+        "it2_usable_beside_unconstrained.svg".into(),
     ];
     for label in ["it2", "it2_paper", "type1"] {
         required.push(format!("{label}_fig13_pareto.svg"));
@@ -256,6 +258,21 @@ fn paper_writes_every_figure_inline_and_its_numbers_match_the_files() {
     for f in &required {
         assert!(links.contains(f), "report.md does not show {f}");
     }
+    // The study with the tracking constraint: at the paper's alpha and Ku, every point of its
+    // front within 1 deg on every joint, and the report says how many.
+    let usable = json(&out.join("it2_usable_summary.json"));
+    let front = usable["pareto"].as_array().unwrap();
+    assert!(!front.is_empty(), "{usable}");
+    for p in front {
+        for i in 1..=3 {
+            let e = p[format!("max_abs_e_{i}")].as_f64().unwrap();
+            assert!(e <= 0.017453292519943295, "{p}");
+        }
+    }
+    assert!(report.contains(&format!(
+        "Its feasible Pareto set has {} points (`it2_usable_pareto.csv`), every one within 1 deg",
+        front.len()
+    )));
     for label in ["it2", "it2_paper", "type1"] {
         let t = json(&out.join(format!("{label}_summary.json")));
         let pareto = t["pareto"].as_array().unwrap();

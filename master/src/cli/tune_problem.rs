@@ -4,11 +4,11 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use cosim::runner::System;
+use cosim::runner::{ParamValue, System};
 use cosim::system::SystemConfig;
 use master::artifacts::{self, Layout};
 use master::experiments::Evaluator;
-use master::experiments::problem_tune::{self, Fitness, Settings};
+use master::experiments::problem_tune::{self, Fitness, Settings, Tuning};
 use master::problem::Problem;
 use master::{Error, Result};
 
@@ -91,15 +91,17 @@ pub fn prepare(problem: Problem, config: SystemConfig) -> Result<Prepared> {
     })
 }
 
-/// Runs the tuning and writes its files; prints where they are. `Ok(false)` when cancelled.
+/// Runs the tuning with the parameters `fixed` (by `fmu.variable`) set in every run before
+/// the candidate's, writes its files and prints where they are.
 pub fn run(
     p: &Prepared,
     settings: &Settings,
     early_stop: bool,
+    fixed: &[(&str, ParamValue)],
     out: &Path,
     progress: &dyn master::experiments::Progress,
     cancel: Arc<std::sync::atomic::AtomicBool>,
-) -> Result<bool> {
+) -> Result<Tuning> {
     let stop = if early_stop {
         p.resolved.stop_rule(&p.problem)
     } else {
@@ -107,8 +109,12 @@ pub fn run(
     };
     let tuning_evaluator = Evaluator::for_problem(Arc::clone(&p.system), stop)?;
     let post_evaluator = Evaluator::for_problem(Arc::clone(&p.system), None)?;
-    let fitness = Fitness::new(&p.problem, &p.resolved, &tuning_evaluator, Vec::new())?;
-    let post = Fitness::new(&p.problem, &p.resolved, &post_evaluator, Vec::new())?;
+    let fixed = fixed
+        .iter()
+        .map(|(path, v)| Ok((p.system.parameter(path)?, *v)))
+        .collect::<Result<Vec<_>>>()?;
+    let fitness = Fitness::new(&p.problem, &p.resolved, &tuning_evaluator, fixed.clone())?;
+    let post = Fitness::new(&p.problem, &p.resolved, &post_evaluator, fixed)?;
     let (tuning, runs) = problem_tune::run(&fitness, &post, settings, progress, cancel)?;
     let system_text = tuning_evaluator.system_text();
     let fingerprint = p.problem.fingerprint(&system_text);
@@ -140,5 +146,5 @@ pub fn run(
     if tuning.cancelled {
         eprintln!("master: tuning ({label}) interrupted; its files hold the last generation");
     }
-    Ok(!tuning.cancelled)
+    Ok(tuning)
 }

@@ -137,6 +137,9 @@ pub struct ReportInputs<'a> {
     pub it2: Option<&'a TuneResult>,
     /// Step 2 at the paper's alpha 0.5, Ku 44 (label "it2_paper").
     pub it2_paper: Option<&'a TuneResult>,
+    /// Step 2 at the paper's alpha and Ku with the 1 deg tracking constraint
+    /// (`master/problems/paper_usable.toml`, label "it2_usable").
+    pub it2_usable: Option<(&'a crate::problem::Problem, &'a super::problem_tune::Tuning)>,
     /// The type-1 FLC baseline.
     pub type1: Option<&'a TuneResult>,
     /// The PSO-tuned PID baseline.
@@ -363,6 +366,9 @@ pub fn write(common: &Common, r: &ReportInputs) -> Result<()> {
             true,
         );
     }
+    if let Some((problem, t)) = r.it2_usable {
+        usable_section(&mut s, common, problem, t, r.it2_paper)?;
+    }
     if let Some(t) = r.type1 {
         tune_section(
             &mut s,
@@ -442,6 +448,118 @@ pub fn write(common: &Common, r: &ReportInputs) -> Result<()> {
         s.push_str(&robust_section(common, &robust, r.it2)?);
     }
     output::write_atomic(&common.path("report.md"), s.as_bytes())
+}
+
+/// Step 2 with the tracking constraint: its front beside the unconstrained one at the same
+/// alpha and Ku, and its best and compromise points.
+fn usable_section(
+    s: &mut String,
+    common: &Common,
+    problem: &crate::problem::Problem,
+    t: &super::problem_tune::Tuning,
+    unconstrained: Option<&TuneResult>,
+) -> Result<()> {
+    let label = &t.settings.label;
+    let n = t.pareto.len();
+    let largest = t
+        .pareto
+        .iter()
+        .flat_map(|p| p.constraints.iter().copied())
+        .fold(f64::NAN, f64::max);
+    let _ = writeln!(
+        s,
+        "## Step 2 with the tracking constraint the paper lacks: max abs(q_ref_i - q_i) <= 1 deg on every joint\n\n\
+         The paper's problem at alpha = 0.5, Ku = 44 with one more constraint per joint \
+         (`master/problems/paper_usable.toml`, docs/problems.md): population {}, generations {}, seed {}; {} closed \
+         loops ({} stopped early at f1 > 10, {} failed){}. Its feasible Pareto set has {n} points (`{label}_pareto.csv`){}.\n",
+        t.settings.pop,
+        t.settings.generations,
+        t.settings.seed,
+        t.evaluations,
+        t.statistics.early_stops,
+        t.statistics.failures,
+        if t.cancelled {
+            "; cancelled (Ctrl-C) before the last generation"
+        } else {
+            ""
+        },
+        if n > 0 {
+            format!(
+                ", every one within 1 deg by construction (largest joint error over the front: {largest:.5} rad)"
+            )
+        } else {
+            String::new()
+        }
+    );
+    if let Some(u) = unconstrained {
+        let _ = writeln!(
+            s,
+            "Without the constraint, {} of the {} points of the front at the same alpha and Ku are usable.
+",
+            u.usable,
+            u.pareto.len()
+        );
+    }
+    let mut front = Plot {
+        title: "Pareto fronts at alpha = 0.5, Ku = 44, free and with max |e| <= 1 deg".into(),
+        x_label: "f1 = ITAE (rad s^2)".into(),
+        y_label: "f2 = mean |tau| (N m)".into(),
+        ..Default::default()
+    };
+    if let Some(u) = unconstrained {
+        let (ok, not): (Vec<&ParetoPoint>, Vec<&ParetoPoint>) =
+            u.pareto.iter().partition(|p| p.usable());
+        front.series.push(Series::points(
+            format!("free: usable ({})", ok.len()),
+            ok.iter().map(|p| p.f1).collect(),
+            ok.iter().map(|p| p.f2).collect(),
+        ));
+        front.series.push(Series::points(
+            format!("free: |e| > 1 deg ({})", not.len()),
+            not.iter().map(|p| p.f1).collect(),
+            not.iter().map(|p| p.f2).collect(),
+        ));
+    }
+    front.series.push(Series::points(
+        format!("1 deg constraint ({n})"),
+        t.pareto.iter().map(|p| p.f[0]).collect(),
+        t.pareto.iter().map(|p| p.f[1]).collect(),
+    ));
+    let file = format!("{label}_beside_unconstrained.svg");
+    if n > 0 || unconstrained.is_some_and(|u| !u.pareto.is_empty()) {
+        output::write_atomic(&common.path(&file), front.to_svg().as_bytes())?;
+        image(
+            s,
+            common,
+            &file,
+            "Pareto fronts with and without the tracking constraint",
+        );
+    }
+    let names: Vec<&str> = problem.variables.iter().map(|v| v.name.as_str()).collect();
+    let _ = writeln!(
+        s,
+        "| | {} | f1 | f2 | max abs(e) (rad) |\n|---|{}---|---|---|",
+        names.join(" | "),
+        "---|".repeat(names.len())
+    );
+    let chosen = t
+        .best
+        .iter()
+        .map(|(n, p)| (n.replace('_', " "), p))
+        .chain(t.compromise.iter().map(|p| ("compromise".to_string(), p)));
+    for (name, p) in chosen {
+        let x: Vec<String> = p.x.iter().map(|v| format!("{v:.4}")).collect();
+        let m = p.constraints.iter().copied().fold(f64::NAN, f64::max);
+        let _ = writeln!(
+            s,
+            "| {name} | {} | {:.4} | {:.4} | {m:.5} |",
+            x.join(" | "),
+            p.f[0],
+            p.f[1]
+        );
+    }
+    s.push('\n');
+    Ok(())
 }
 
 /// The robust tuning of the output folder (`master tune --scenarios`), if it has been run.
