@@ -165,6 +165,7 @@ fn a_robust_tune_writes_its_files_and_shows_in_the_report() {
             sweep: None,
             it2: None,
             it2_paper: None,
+            it2_usable: None,
             type1: None,
             pid: None,
             robustness: None,
