@@ -30,7 +30,9 @@ pub enum VarType {
     Integer,
     /// Boolean
     Boolean,
-    /// String or Enumeration (not exchanged by this master)
+    /// String (set as a parameter, not exchanged)
+    String,
+    /// Enumeration (not exchanged by this master)
     Other,
 }
 
@@ -105,6 +107,7 @@ impl FmuArchive {
                 ScalarVariableElement::Real(_) => VarType::Real,
                 ScalarVariableElement::Integer(_) => VarType::Integer,
                 ScalarVariableElement::Boolean(_) => VarType::Boolean,
+                ScalarVariableElement::String => VarType::String,
                 _ => VarType::Other,
             };
             let causality = match v.causality {
@@ -242,6 +245,24 @@ impl Slave {
         self.check("fmi2SetInteger", r)
     }
 
+    /// fmi2GetInteger.
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<()> {
+        let r = self.instance.get_integer(vrs, values);
+        self.check("fmi2GetInteger", r)
+    }
+
+    /// fmi2GetBoolean (as fmi2Boolean integers: 0 is false).
+    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<()> {
+        let r = self.instance.get_boolean(vrs, values);
+        self.check("fmi2GetBoolean", r)
+    }
+
+    /// fmi2SetString.
+    pub fn set_string(&mut self, vrs: &[u32], values: &[std::ffi::CString]) -> Result<()> {
+        let r = self.instance.set_string(vrs, values).map(|()| Fmi2Res::OK);
+        self.check("fmi2SetString", r)
+    }
+
     /// fmi2SetBoolean.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<()> {
         let values: Vec<i32> = values.iter().map(|&b| i32::from(b)).collect();
@@ -249,13 +270,19 @@ impl Slave {
         self.check("fmi2SetBoolean", r)
     }
 
-    /// fmi2DoStep from `t` by `h`.
-    pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
+    /// fmi2DoStep from `t` by `h`: `Ok(false)` when done, `Ok(true)` when the FMU discarded
+    /// the step and asks to end the simulation (fmi2Discard with fmi2Terminated true, FMI 2.0
+    /// section 4.2.3), an error otherwise.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<bool> {
         self.time = t;
         let r = self.instance.do_step(t, h, true);
+        if matches!(r, Err(Fmi2Error::Discard)) && matches!(self.instance.terminated(), Ok(true)) {
+            logcapture::take(&self.instance_name);
+            return Ok(true);
+        }
         self.check("fmi2DoStep", r)?;
         self.time = t + h;
-        Ok(())
+        Ok(false)
     }
 
     /// fmi2Reset.

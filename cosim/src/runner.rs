@@ -60,10 +60,17 @@ pub struct System {
     fmus: Vec<Arc<FmuArchive>>,
     sampled: Vec<bool>,
     parameters: Vec<Vec<(ParamHandle, ParamValue)>>,
-    inputs: Vec<Vec<(u32, Source)>>,
-    /// Parameters set from connections in Initialization Mode: per FMU, (value reference, source).
-    initial_inputs: Vec<Vec<(u32, Source)>>,
-    reads: Vec<Vec<u32>>,
+    /// String parameters: per FMU, (value reference, text).
+    string_parameters: Vec<Vec<(u32, std::ffi::CString)>>,
+    /// Per FMU and type (Real, Integer, Boolean): (value reference, source) of each input.
+    inputs: Vec<[Vec<(u32, Source)>; 3]>,
+    /// Parameters set from connections in Initialization Mode: per FMU, (value reference,
+    /// type, source).
+    initial_inputs: Vec<Vec<(u32, VarType, Source)>>,
+    /// Per FMU, the value references read after each step, by type (Real, Integer, Boolean):
+    /// their values fill the FMU's slots in this order, Integer and Boolean values as exact
+    /// f64 (a Boolean as 0 or 1).
+    reads: Vec<[Vec<u32>; 3]>,
     columns: Vec<String>,
     /// Recorded at `t_k` before any step: (column, source) of the reference and ordinary FMUs.
     record_at_tk: Vec<(usize, Source)>,
@@ -90,41 +97,48 @@ impl System {
             fmus.push(Arc::new(FmuArchive::load(&f.name, &config.fmu_path(f))?));
         }
         let index_of = |name: &str| config.fmu.iter().position(|f| f.name == name);
-        let mut reads: Vec<Vec<u32>> = vec![Vec::new(); fmus.len()];
-        let mut slot_of = |fmu: usize, vr: u32| -> usize {
-            if let Some(p) = reads[fmu].iter().position(|&v| v == vr) {
-                p
-            } else {
-                reads[fmu].push(vr);
-                reads[fmu].len() - 1
+        // Sources are numbered per FMU and type while the system is read; once every source
+        // is known, the Real ones take the first slots of the FMU, then the Integer, then the
+        // Boolean ones (so that the Real values are read into place in one call).
+        let mut reads: Vec<[Vec<u32>; 3]> = vec![Default::default(); fmus.len()];
+        let mut pending_of = |fmu: usize, ty: VarType, vr: u32| -> Source {
+            let list = &mut reads[fmu][type_index(ty)];
+            let at = match list.iter().position(|&v| v == vr) {
+                Some(p) => p,
+                None => {
+                    list.push(vr);
+                    list.len() - 1
+                }
+            };
+            Source {
+                fmu,
+                slot: pending_slot(ty, at),
             }
         };
-        // Resolves "fmu.var" as a Real source.
+        // Resolves "fmu.var" as a source of an exchanged type.
         let source = |text: &str,
                       what: &str,
-                      slot_of: &mut dyn FnMut(usize, u32) -> usize|
-         -> Result<Source> {
+                      pending_of: &mut dyn FnMut(usize, VarType, u32) -> Source|
+         -> Result<(Source, VarType)> {
             let (f, v) = text
                 .split_once('.')
                 .ok_or_else(|| bad(format!("{what} \"{text}\" is not of the form fmu.variable")))?;
             let fi = index_of(f)
                 .ok_or_else(|| bad(format!("{what} \"{text}\": no FMU named \"{f}\"")))?;
             let info = fmus[fi].var(v)?;
-            if info.ty != VarType::Real {
+            if !matches!(info.ty, VarType::Real | VarType::Integer | VarType::Boolean) {
                 return Err(bad(format!(
-                    "{what} \"{text}\" is of type {:?}; only Real values are exchanged and recorded",
+                    "{what} \"{text}\" is of type {:?}; Real, Integer and Boolean values are \
+                     exchanged and recorded",
                     info.ty
                 )));
             }
-            Ok(Source {
-                fmu: fi,
-                slot: slot_of(fi, info.vr),
-            })
+            Ok((pending_of(fi, info.ty, info.vr), info.ty))
         };
-        let mut inputs: Vec<Vec<(u32, Source)>> = vec![Vec::new(); fmus.len()];
-        let mut initial_inputs: Vec<Vec<(u32, Source)>> = vec![Vec::new(); fmus.len()];
+        let mut inputs: Vec<[Vec<(u32, Source)>; 3]> = vec![Default::default(); fmus.len()];
+        let mut initial_inputs: Vec<Vec<(u32, VarType, Source)>> = vec![Vec::new(); fmus.len()];
         for c in &config.connection {
-            let src = source(&c.from, "connection source", &mut slot_of)?;
+            let (src, src_ty) = source(&c.from, "connection source", &mut pending_of)?;
             let name = c.from.split_once('.').map(|x| x.1).unwrap_or_default();
             let info = fmus[src.fmu].var(name)?;
             if info.causality != "output" {
@@ -152,26 +166,29 @@ impl System {
                     c.to, info.causality
                 )));
             }
-            if info.ty != VarType::Real {
+            if info.ty != src_ty {
                 return Err(bad(format!(
-                    "connection \"{}\" -> \"{}\": the destination is of type {:?}, the source Real",
-                    c.from, c.to, info.ty
+                    "connection \"{}\" -> \"{}\": the destination is of type {:?}, the source {:?}",
+                    c.from, c.to, info.ty, src_ty
                 )));
             }
-            let list = if info.causality == "input" {
-                &mut inputs[fi]
-            } else {
-                &mut initial_inputs[fi]
-            };
-            if list.iter().any(|(vr, _)| *vr == info.vr) {
+            let taken = inputs[fi].iter().flatten().any(|(vr, _)| *vr == info.vr)
+                || initial_inputs[fi]
+                    .iter()
+                    .any(|(vr, ty, _)| *vr == info.vr && *ty == info.ty);
+            if taken {
                 return Err(bad(format!("\"{}\" is connected twice", c.to)));
             }
-            list.push((info.vr, src));
+            if info.causality == "input" {
+                inputs[fi][type_index(info.ty)].push((info.vr, src));
+            } else {
+                initial_inputs[fi].push((info.vr, info.ty, src));
+            }
         }
         let mut columns = Vec::new();
         let mut record = Vec::new();
         for r in &config.record {
-            record.push(source(&r.var, "recorded variable", &mut slot_of)?);
+            record.push(source(&r.var, "recorded variable", &mut pending_of)?.0);
             let column = r.column.clone().unwrap_or_else(|| r.var.clone());
             if column == "time" || columns.contains(&column) {
                 return Err(bad(format!(
@@ -182,14 +199,46 @@ impl System {
             }
             columns.push(column);
         }
+        // Every source is known: the final slots.
+        let place = |src: Source| -> Source {
+            let (ty, at) = (src.slot % 3, src.slot / 3);
+            let before: usize = reads[src.fmu][..ty].iter().map(Vec::len).sum();
+            Source {
+                fmu: src.fmu,
+                slot: before + at,
+            }
+        };
+        for per_fmu in &mut inputs {
+            for (_, src) in per_fmu.iter_mut().flatten() {
+                *src = place(*src);
+            }
+        }
+        for (_, _, src) in initial_inputs.iter_mut().flatten() {
+            *src = place(*src);
+        }
+        let record: Vec<Source> = record.into_iter().map(place).collect();
         let mut parameters = Vec::new();
+        let mut string_parameters = Vec::new();
         for (fi, f) in config.fmu.iter().enumerate() {
             let mut list = Vec::new();
+            let mut strings = Vec::new();
             for (name, value) in &f.parameters {
+                let info = fmus[fi].var(name)?;
+                if info.ty == VarType::String {
+                    if !matches!(info.causality, "parameter" | "input") {
+                        return Err(bad(format!(
+                            "\"{}.{name}\" is a {} variable, not a parameter",
+                            f.name, info.causality
+                        )));
+                    }
+                    strings.push((info.vr, string_value(&origin, &f.name, name, value)?));
+                    continue;
+                }
                 let handle = resolve_parameter(&fmus, fi, name)?;
                 list.push((handle, convert(&origin, &f.name, name, handle.ty, value)?));
             }
             parameters.push(list);
+            string_parameters.push(strings);
         }
         let sampled: Vec<bool> = config.fmu.iter().map(|f| f.sampled).collect();
         let mut record_at_tk = Vec::new();
@@ -206,6 +255,7 @@ impl System {
             fmus,
             sampled,
             parameters,
+            string_parameters,
             inputs,
             initial_inputs,
             reads,
@@ -284,6 +334,34 @@ fn resolve_parameter(fmus: &[Arc<FmuArchive>], fi: usize, name: &str) -> Result<
     })
 }
 
+/// Index of an exchanged type in per-type lists: Real, Integer, Boolean.
+fn type_index(ty: VarType) -> usize {
+    match ty {
+        VarType::Integer => 1,
+        VarType::Boolean => 2,
+        _ => 0,
+    }
+}
+
+/// The provisional slot of the `at`-th source of type `ty` of an FMU while the system is read.
+fn pending_slot(ty: VarType, at: usize) -> usize {
+    at * 3 + type_index(ty)
+}
+
+/// A String parameter's value: TOML text without NUL.
+fn string_value(origin: &str, fmu: &str, name: &str, v: &toml::Value) -> Result<std::ffi::CString> {
+    let text = match v {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    };
+    std::ffi::CString::new(text).map_err(|_| {
+        Error::config(
+            origin,
+            format!("parameter {fmu}.{name}: a String value cannot hold a NUL character"),
+        )
+    })
+}
+
 fn convert(
     origin: &str,
     fmu: &str,
@@ -321,6 +399,9 @@ pub struct RunResult {
     pub stopped_by_observer: bool,
     /// The error that stopped the run.
     pub error: Option<Error>,
+    /// The FMU that ended the run before the stop time by asking to terminate (fmi2Discard
+    /// with fmi2Terminated), and the time of the step it refused: a clean end, not an error.
+    pub terminated_by: Option<(String, f64)>,
 }
 
 impl RunResult {
@@ -362,9 +443,13 @@ pub enum StepControl {
 pub struct Runner {
     system: Arc<System>,
     slaves: Vec<Slave>,
+    /// Per FMU, the values read: Real, then Integer, then Boolean (as f64).
     values: Vec<Vec<f64>>,
+    /// Per FMU, the value references of its Real inputs.
     in_vrs: Vec<Vec<u32>>,
     in_vals: Vec<Vec<f64>>,
+    /// Scratch for Integer and Boolean values (fmi2Boolean is an integer).
+    ints: Vec<i32>,
     fresh: bool,
 }
 
@@ -376,19 +461,34 @@ impl Runner {
             .iter()
             .map(|f| f.instantiate())
             .collect::<Result<Vec<_>>>()?;
-        let values = system.reads.iter().map(|r| vec![0.0; r.len()]).collect();
+        let values = system
+            .reads
+            .iter()
+            .map(|r| vec![0.0; r.iter().map(Vec::len).sum()])
+            .collect();
         let in_vrs = system
             .inputs
             .iter()
-            .map(|l| l.iter().map(|(vr, _)| *vr).collect())
+            .map(|l| l[0].iter().map(|(vr, _)| *vr).collect())
             .collect();
-        let in_vals = system.inputs.iter().map(|l| vec![0.0; l.len()]).collect();
+        let in_vals = system
+            .inputs
+            .iter()
+            .map(|l| vec![0.0; l[0].len()])
+            .collect();
+        let widest = system
+            .reads
+            .iter()
+            .flat_map(|r| r[1..].iter().map(Vec::len))
+            .max()
+            .unwrap_or(0);
         Ok(Runner {
             system,
             slaves,
             values,
             in_vrs,
             in_vals,
+            ints: vec![0; widest],
             fresh: true,
         })
     }
@@ -415,9 +515,12 @@ impl Runner {
             complete: false,
             stopped_by_observer: false,
             error: None,
+            terminated_by: None,
         };
         match self.run_inner(overrides, observer, &mut result) {
-            Ok(()) => result.complete = !result.stopped_by_observer,
+            Ok(()) => {
+                result.complete = !result.stopped_by_observer && result.terminated_by.is_none()
+            }
             Err(e) => result.error = Some(e),
         }
         result
@@ -433,10 +536,26 @@ impl Runner {
     }
 
     fn read(&mut self, sys: &System, i: usize) -> Result<()> {
-        if sys.reads[i].is_empty() {
-            return Ok(());
+        let [reals, integers, booleans] = &sys.reads[i];
+        if !reals.is_empty() {
+            self.slaves[i].get_real(reals, &mut self.values[i][..reals.len()])?;
         }
-        self.slaves[i].get_real(&sys.reads[i], &mut self.values[i])
+        if !integers.is_empty() {
+            let buf = &mut self.ints[..integers.len()];
+            self.slaves[i].get_integer(integers, buf)?;
+            for (slot, v) in self.values[i][reals.len()..].iter_mut().zip(buf.iter()) {
+                *slot = f64::from(*v);
+            }
+        }
+        if !booleans.is_empty() {
+            let buf = &mut self.ints[..booleans.len()];
+            self.slaves[i].get_boolean(booleans, buf)?;
+            let start = reals.len() + integers.len();
+            for (slot, v) in self.values[i][start..].iter_mut().zip(buf.iter()) {
+                *slot = f64::from(u8::from(*v != 0));
+            }
+        }
+        Ok(())
     }
 
     fn value(&self, src: Source) -> f64 {
@@ -444,24 +563,41 @@ impl Runner {
     }
 
     fn set_inputs(&mut self, sys: &System, i: usize) -> Result<()> {
-        for (j, (_, src)) in sys.inputs[i].iter().enumerate() {
+        let [reals, integers, booleans] = &sys.inputs[i];
+        for (j, (_, src)) in reals.iter().enumerate() {
             self.in_vals[i][j] = self.value(*src);
         }
-        if self.in_vrs[i].is_empty() {
-            return Ok(());
+        if !reals.is_empty() {
+            self.slaves[i].set_real(&self.in_vrs[i], &self.in_vals[i])?;
         }
-        self.slaves[i].set_real(&self.in_vrs[i], &self.in_vals[i])
+        if !integers.is_empty() {
+            // The source is an Integer output: its f64 is a whole number in i32's range.
+            let (vrs, vals): (Vec<u32>, Vec<i32>) = integers
+                .iter()
+                .map(|&(vr, src)| (vr, self.value(src) as i32))
+                .unzip();
+            self.slaves[i].set_integer(&vrs, &vals)?;
+        }
+        if !booleans.is_empty() {
+            let (vrs, vals): (Vec<u32>, Vec<bool>) = booleans
+                .iter()
+                .map(|&(vr, src)| (vr, self.value(src) != 0.0))
+                .unzip();
+            self.slaves[i].set_boolean(&vrs, &vals)?;
+        }
+        Ok(())
     }
 
     fn set_initial_inputs(&mut self, sys: &System, i: usize) -> Result<()> {
-        if sys.initial_inputs[i].is_empty() {
-            return Ok(());
+        for &(vr, ty, src) in &sys.initial_inputs[i] {
+            let v = self.value(src);
+            match ty {
+                VarType::Integer => self.slaves[i].set_integer(&[vr], &[v as i32])?,
+                VarType::Boolean => self.slaves[i].set_boolean(&[vr], &[v != 0.0])?,
+                _ => self.slaves[i].set_real(&[vr], &[v])?,
+            }
         }
-        let (vrs, vals): (Vec<u32>, Vec<f64>) = sys.initial_inputs[i]
-            .iter()
-            .map(|&(vr, src)| (vr, self.value(src)))
-            .unzip();
-        self.slaves[i].set_real(&vrs, &vals)
+        Ok(())
     }
 
     fn record_at_tk(&self, sys: &System, row: &mut [f64]) {
@@ -497,6 +633,9 @@ impl Runner {
             for &(p, v) in &sys.parameters[i] {
                 self.set_parameter(p, v)?;
             }
+            for (vr, text) in &sys.string_parameters[i] {
+                self.slaves[i].set_string(&[*vr], std::slice::from_ref(text))?;
+            }
         }
         for &(p, v) in overrides {
             self.set_parameter(p, v)?;
@@ -530,11 +669,15 @@ impl Runner {
             row[0] = t;
             self.record_at_tk(&sys, &mut row);
             if k < n {
+                let mut ended = None;
                 match sys.config.algorithm {
                     Algorithm::GaussSeidel => {
                         for i in 0..n_fmus {
                             self.set_inputs(&sys, i)?;
-                            self.slaves[i].do_step(t, h)?;
+                            if self.slaves[i].do_step(t, h)? {
+                                ended = Some(i);
+                                break;
+                            }
                             self.read(&sys, i)?;
                             if sys.sampled[i] {
                                 self.record_sampled(&sys, &mut row, i);
@@ -546,7 +689,9 @@ impl Runner {
                             self.set_inputs(&sys, i)?;
                         }
                         for i in 0..n_fmus {
-                            self.slaves[i].do_step(t, h)?;
+                            if ended.is_none() && self.slaves[i].do_step(t, h)? {
+                                ended = Some(i);
+                            }
                         }
                         for i in 0..n_fmus {
                             self.read(&sys, i)?;
@@ -556,10 +701,18 @@ impl Runner {
                         }
                     }
                 }
+                if let Some(i) = ended {
+                    // The FMU refused the step from t and asks to end: the row at t is the
+                    // last (a sampled FMU's columns hold the value it held last).
+                    result.terminated_by = Some((sys.config.fmu[i].name.clone(), t));
+                }
             }
             result.data.extend_from_slice(&row);
             if observer(k, &row) == StepControl::Stop {
                 result.stopped_by_observer = true;
+                break;
+            }
+            if result.terminated_by.is_some() {
                 break;
             }
         }

@@ -77,6 +77,7 @@ impl DirectLoop {
             complete: false,
             stopped_by_observer: false,
             error: None,
+            terminated_by: None,
         };
         match self.run_inner(reference, &mut result.data) {
             Ok(()) => result.complete = true,

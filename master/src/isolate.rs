@@ -227,6 +227,9 @@ pub enum Reply {
         stopped_by_observer: bool,
         /// The error that ended it.
         error: Option<WireError>,
+        /// The FMU that asked to end the run, and the time (bits of an f64).
+        #[serde(default)]
+        terminated_by: Option<(String, u64)>,
     },
     /// A request the worker cannot carry out.
     Refused(String),
@@ -495,6 +498,10 @@ pub fn worker_main() -> Result<()> {
             complete: run.complete,
             stopped_by_observer: run.stopped_by_observer,
             error: run.error.as_ref().map(WireError::from_error),
+            terminated_by: run
+                .terminated_by
+                .as_ref()
+                .map(|(f, t)| (f.clone(), t.to_bits())),
         };
         let payload = if trace {
             Vec::new()
@@ -886,6 +893,7 @@ impl Isolation {
                             complete,
                             stopped_by_observer,
                             error,
+                            terminated_by,
                         },
                         data,
                     )) => {
@@ -900,6 +908,7 @@ impl Isolation {
                             complete,
                             stopped_by_observer,
                             error: error.map(WireError::into_error),
+                            terminated_by: terminated_by.map(|(f, t)| (f, f64::from_bits(t))),
                         }));
                     }
                     Ok((Reply::Refused(why), _)) => {
@@ -984,6 +993,7 @@ impl Isolation {
             complete: false,
             stopped_by_observer: false,
             error: Some(Error::config("isolated run", message)),
+            terminated_by: None,
         })
     }
 

@@ -463,6 +463,9 @@ struct Summary<'a> {
     f1: Option<f64>,
     f2: Option<f64>,
     rmse: Option<[f64; 3]>,
+    /// The FMU that ended the run by asking to terminate, and when.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    terminated_by: Option<(String, f64)>,
     algorithm: Algorithm,
     system: &'a str,
 }
@@ -497,6 +500,7 @@ fn simulate(args: &SystemArgs, out: &Path) -> Result<bool> {
         f1: objectives.map(|o| o.f1),
         f2: objectives.map(|o| o.f2),
         rmse: objectives.map(|o| o.rmse),
+        terminated_by: run.terminated_by.clone(),
         algorithm,
         system: &label,
     };
@@ -530,12 +534,17 @@ fn simulate(args: &SystemArgs, out: &Path) -> Result<bool> {
             o.rmse[2]
         );
     }
+    if let Some((fmu, t)) = &run.terminated_by {
+        say!(
+            "the FMU {fmu} asked to end the simulation at t = {t} s (fmi2Terminated): a clean end"
+        );
+    }
     say!(
         "wrote {} ({rows} rows) and {}",
         out.display(),
         json.display()
     );
-    Ok(run.complete)
+    Ok(run.complete || (run.terminated_by.is_some() && run.error.is_none()))
 }
 
 /// Sets the isolation policy of `--isolate`, `--in-process` and `--run-timeout`.

@@ -1166,6 +1166,7 @@ mod tests {
             complete: true,
             stopped_by_observer: false,
             error: None,
+            terminated_by: None,
         }
     }
 

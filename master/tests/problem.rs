@@ -145,6 +145,7 @@ fn the_paper_problem_measures_f1_f2_and_the_largest_error_bit_for_bit() {
             complete: false,
             stopped_by_observer: true,
             error: None,
+            terminated_by: None,
         };
         compare(&p, &resolved, &partial);
     }
