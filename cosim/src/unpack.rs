@@ -69,9 +69,40 @@ pub fn remove_folder_of(pid: u32) {
     let _ = std::fs::remove_dir_all(folder_of(pid));
 }
 
+/// The most an FMU archive may unpack to: 1 GiB (the FMUs of this project unpack to about
+/// 2 MB; an archive of a few MB that unpacks to gigabytes of zeros is refused unread).
+pub const MAX_UNPACKED_BYTES: u64 = 1 << 30;
+
+/// Refuses an archive whose entries would unpack to more than `limit` bytes in all, naming the
+/// largest entry, before anything is written. The sizes are those the archive declares, which
+/// the zip reader holds every entry to while it extracts.
+pub fn check_unpacked_size(path: &Path, limit: u64) -> Result<(), String> {
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let mut archive = zip::ZipArchive::new(file).map_err(|e| e.to_string())?;
+    let mut total: u64 = 0;
+    let mut largest = (0u64, String::new());
+    for i in 0..archive.len() {
+        let entry = archive.by_index_raw(i).map_err(|e| e.to_string())?;
+        total = total.saturating_add(entry.size());
+        if entry.size() >= largest.0 {
+            let name = entry.name().map_err(|e| e.to_string())?.into_owned();
+            largest = (entry.size(), name);
+        }
+    }
+    if total > limit {
+        return Err(format!(
+            "the archive would unpack to {total} bytes, more than the limit of {limit} bytes; \
+             its largest entry is {} ({} bytes)",
+            largest.1, largest.0
+        ));
+    }
+    Ok(())
+}
+
 /// Unpacks the FMU archive at `path` into this process's folder and reads its
 /// modelDescription.xml.
 pub fn unpack(path: &Path) -> Result<Fmi2Import, String> {
+    check_unpacked_size(path, MAX_UNPACKED_BYTES)?;
     let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
     let mut archive = zip::ZipArchive::new(file).map_err(|e| e.to_string())?;
     let folder = this_process_folder()
@@ -89,6 +120,31 @@ pub fn unpack(path: &Path) -> Result<Fmi2Import, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_archive_that_unpacks_past_the_limit_is_refused_naming_its_largest_entry() {
+        use std::io::Write as _;
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bomb.fmu");
+        let mut zip = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
+        let deflated = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated);
+        zip.start_file("modelDescription.xml", deflated).unwrap();
+        zip.write_all(b"<fmiModelDescription/>").unwrap();
+        zip.start_file("resources/zeros.bin", deflated).unwrap();
+        zip.write_all(&vec![0u8; 4 << 20]).unwrap();
+        zip.finish().unwrap();
+        let packed = std::fs::metadata(&path).unwrap().len();
+        assert!(packed < 64 << 10, "{packed} bytes packed");
+        let m = check_unpacked_size(&path, 1 << 20).unwrap_err();
+        assert!(
+            m.contains("resources/zeros.bin") && m.contains("4194304 bytes"),
+            "{m}"
+        );
+        assert!(check_unpacked_size(&path, 8 << 20).is_ok());
+        // Refused before anything is unpacked: no folder of this archive's entries exists.
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
 
     #[test]
     fn the_folders_of_dead_processes_are_removed_and_live_ones_kept() {

@@ -110,16 +110,56 @@ fn error_fault_names_the_fmu_the_call_and_the_step() {
 }
 
 #[test]
-fn discard_fault_names_the_fmu_the_call_and_the_step() {
-    simulate_fault(
-        "discard",
-        "fault = 2\nfault_step = 1000",
-        &[],
-        &[
-            // The layer logs a discard's reason only with logStatusDiscard on.
-            "FMU \"faulty\": fmi2DoStep returned fmi2Discard at t = 1",
-        ],
+fn discard_with_terminated_ends_the_run_cleanly_and_fails_a_tuning_run() {
+    // The layer discards the step and says fmi2Terminated: the FMU asks to end the simulation
+    // (FMI 2.0 section 4.2.3). `simulate` ends there, as fmpy does, and says who ended it.
+    let dir = scratch("faulty-simulate-discard");
+    let system = faulty_system(&dir, "fault = 2\nfault_step = 1000");
+    let csv = dir.join("run.csv");
+    let o = master(&["simulate", "--system", system.to_str().unwrap()], &csv);
+    let all = text(&o);
+    assert!(o.status.success(), "{all}");
+    assert!(
+        all.contains("the FMU faulty asked to end the simulation at t = 1 s"),
+        "{all}"
     );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run.csv.json")).unwrap()).unwrap();
+    assert_eq!(v["complete"], false);
+    assert_eq!(v["terminated_by"], serde_json::json!(["faulty", 1.0]));
+    assert_eq!(v["rows"], 1001);
+    no_half_written_files(&dir);
+    // A run that ended before the stop time is no score: a problem's tuning counts it failed.
+    let problem = dir.join("problem.toml");
+    std::fs::write(
+        &problem,
+        "[[variable]]\nvar = \"controller.Kp\"\nlower = 10.0\nupper = 70.0\n\
+         [[objective]]\nmeasure = \"iae\"\nsignal = [\"plant.q_1\"]\nreference = [\"trajectory.q_ref_1\"]\n",
+    )
+    .unwrap();
+    let out = dir.join("tuned");
+    let o = master(
+        &[
+            "tune",
+            "--problem",
+            problem.to_str().unwrap(),
+            "--system",
+            system.to_str().unwrap(),
+            "--pop",
+            "4",
+            "--gen",
+            "1",
+            "--quiet",
+        ],
+        &out,
+    );
+    let all = text(&o);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("problem_summary.json")).unwrap())
+            .unwrap_or_else(|e| panic!("{e}: {all}"));
+    assert_eq!(summary["failures"], 4, "{summary}");
+    let reasons = summary["failure_reasons"].to_string();
+    assert!(reasons.contains("asked to end the simulation"), "{reasons}");
 }
 
 #[test]

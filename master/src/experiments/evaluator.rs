@@ -269,15 +269,20 @@ impl Evaluator {
         if run.stopped_by_observer {
             self.counters.early_stops.fetch_add(1, Ordering::Relaxed);
         }
-        if let Some(e) = &run.error {
+        let failure = run
+            .error
+            .as_ref()
+            .map(|e| e.to_string())
+            .or_else(|| run.terminated_by.as_ref().map(ended_early));
+        if let Some(e) = &failure {
             self.counters.failures.fetch_add(1, Ordering::Relaxed);
-            self.record_failure(settings, &e.to_string());
+            self.record_failure(settings, e);
         }
         Outcome {
             objectives,
             complete: run.complete,
             stopped_early: run.stopped_by_observer,
-            failure: run.error.as_ref().map(|e| e.to_string()),
+            failure,
             fraction: run.n_rows() as f64 / total_rows as f64,
             max_abs_error,
         }
@@ -313,7 +318,11 @@ impl Evaluator {
         if run.stopped_by_observer {
             self.counters.early_stops.fetch_add(1, Ordering::Relaxed);
         }
-        let failure = run.error.as_ref().map(|e| e.to_string());
+        let failure = run
+            .error
+            .as_ref()
+            .map(|e| e.to_string())
+            .or_else(|| run.terminated_by.as_ref().map(ended_early));
         if let Some(e) = &failure {
             self.counters.failures.fetch_add(1, Ordering::Relaxed);
             self.record_failure(settings, e);
@@ -326,6 +335,14 @@ impl Evaluator {
             rows: run.n_rows(),
         }
     }
+}
+
+/// The failure of a run that an FMU ended before the stop time: measures of a shorter run are
+/// no score beside those of whole runs.
+fn ended_early((fmu, t): &(String, f64)) -> String {
+    format!(
+        "the FMU {fmu} asked to end the simulation at t = {t} s (fmi2Terminated), before the stop time"
+    )
 }
 
 /// One evaluation of a problem's criteria.
