@@ -83,8 +83,12 @@ impl FmuArchive {
             return Err(fail("no such FMU file".into()));
         }
         crate::output::protect_input(path);
-        crate::unpack::check_unpacked_size(path, crate::unpack::MAX_UNPACKED_BYTES)
-            .map_err(|e| fail(format!("refused: {e}")))?;
+        // Too large is refused before anything is read; an archive that cannot be read at all
+        // is named by the checks below.
+        if crate::unpack::archive_is_readable(path) {
+            crate::unpack::check_unpacked_size(path, crate::unpack::MAX_UNPACKED_BYTES)
+                .map_err(|e| fail(format!("refused: {e}")))?;
+        }
         let peek = fmi::import::peek_descr_path(path).map_err(|e| {
             fail(match archive_lacks(path, "modelDescription.xml") {
                 Some(true) => "the archive has no modelDescription.xml at its root".to_string(),

@@ -238,8 +238,10 @@ fn read_zip_entry(path: &Path, bytes: &[u8], entry: &str) -> Result<Vec<u8>> {
         path: path.to_path_buf(),
         message: m,
     };
-    crate::unpack::check_unpacked_size(path, crate::unpack::MAX_UNPACKED_BYTES)
-        .map_err(|e| fail(format!("refused: {e}")))?;
+    if crate::unpack::archive_is_readable(path) {
+        crate::unpack::check_unpacked_size(path, crate::unpack::MAX_UNPACKED_BYTES)
+            .map_err(|e| fail(format!("refused: {e}")))?;
+    }
     let mut archive = zip::ZipArchive::new(Cursor::new(bytes))
         .map_err(|e| fail(format!("not a readable zip archive: {e}")))?;
     let mut file = archive
@@ -736,8 +738,10 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 /// of the same archive are safe). Returns the directory.
 fn unpack(path: &Path) -> Result<PathBuf> {
     let label = path.display().to_string();
-    crate::unpack::check_unpacked_size(path, crate::unpack::MAX_UNPACKED_BYTES)
-        .map_err(|e| Error::config(&label, format!("refused: {e}")))?;
+    if crate::unpack::archive_is_readable(path) {
+        crate::unpack::check_unpacked_size(path, crate::unpack::MAX_UNPACKED_BYTES)
+            .map_err(|e| Error::config(&label, format!("refused: {e}")))?;
+    }
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let stem = path
         .file_stem()

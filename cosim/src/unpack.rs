@@ -73,6 +73,13 @@ pub fn remove_folder_of(pid: u32) {
 /// 2 MB; an archive of a few MB that unpacks to gigabytes of zeros is refused unread).
 pub const MAX_UNPACKED_BYTES: u64 = 1 << 30;
 
+/// Whether `path` opens as a zip archive.
+pub fn archive_is_readable(path: &Path) -> bool {
+    std::fs::File::open(path)
+        .ok()
+        .is_some_and(|f| zip::ZipArchive::new(f).is_ok())
+}
+
 /// Refuses an archive whose entries would unpack to more than `limit` bytes in all, naming the
 /// largest entry, before anything is written. The sizes are those the archive declares, which
 /// the zip reader holds every entry to while it extracts.

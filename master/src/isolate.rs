@@ -716,27 +716,6 @@ pub fn failure_kind(message: &str) -> String {
     first[..cut].to_string()
 }
 
-/// Adds `failure_reasons` (count per kind, first examples) to the JSON summary at `path`, if
-/// it exists.
-pub fn add_failure_reasons(
-    path: &Path,
-    reasons: &[crate::experiments::evaluator::FailureReason],
-) -> Result<()> {
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return Ok(());
-    };
-    let mut summary: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| Error::config(path.display().to_string(), e.to_string()))?;
-    if let Some(map) = summary.as_object_mut() {
-        map.insert(
-            "failure_reasons".into(),
-            serde_json::to_value(reasons)
-                .map_err(|e| Error::config(path.display().to_string(), e.to_string()))?,
-        );
-    }
-    crate::output::write_json(path, &summary)
-}
-
 static NEXT_ISOLATION: AtomicUsize = AtomicUsize::new(0);
 
 thread_local! {

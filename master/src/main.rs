@@ -575,13 +575,9 @@ fn set_isolation(args: &SystemArgs) -> Result<()> {
     Ok(())
 }
 
-/// One tuning; the failures of its runs, by kind, go into its summary as `failure_reasons`.
+/// One tuning; the failures of its runs, by kind, are in its summary as `failure_reasons`.
 fn tune_run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResult> {
-    e.take_failure_reasons();
-    let t = master::experiments::tune::run(e, cfg, common)?;
-    let summary = common.path(&format!("{}_summary.json", cfg.label));
-    master::isolate::add_failure_reasons(&summary, &e.take_failure_reasons())?;
-    Ok(t)
+    master::experiments::tune::run(e, cfg, common)
 }
 
 /// The evaluators of an experiment: without (0) and with (1) the f1 early stop.

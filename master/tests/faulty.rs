@@ -314,3 +314,53 @@ fn isolated_tuning_survives_crashing_candidates() {
     assert_eq!(crashing["hypervolume"], failing["hypervolume"]);
     assert!(!crashing["pareto"].as_array().unwrap().is_empty());
 }
+
+/// A robust tuning's summary says why its runs failed, as the nominal one does (it had no
+/// `failure_reasons` while they were patched into the nominal summary after the fact).
+#[test]
+fn a_robust_tuning_summary_has_the_failure_reasons_of_its_scenarios() {
+    let dir = scratch("faulty-robust-reasons");
+    let scenarios = dir.join("scenarios.toml");
+    std::fs::write(
+        &scenarios,
+        "[[scenario]]\nid = \"nominal\"\nname = \"nominal\"\nset = []\n\n\
+         [[scenario]]\nid = \"short-rods\"\nname = \"rods too short to reach\"\n\
+         set = [\"plant.l_rod=0.3\"]\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = master(
+        &[
+            "tune",
+            "--scenarios",
+            scenarios.to_str().unwrap(),
+            "--pop",
+            "4",
+            "--gen",
+            "1",
+            "--alpha",
+            "0.5",
+            "--ku",
+            "44",
+            "--set",
+            "master.stop_time=0.5",
+            "--quiet",
+        ],
+        &out,
+    );
+    let all = text(&o);
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("it2_robust_summary.json"))
+            .unwrap_or_else(|e| panic!("{e}: {all}")),
+    )
+    .unwrap();
+    let reasons = summary["failure_reasons"]
+        .as_array()
+        .unwrap_or_else(|| panic!("{summary}"));
+    assert!(!reasons.is_empty(), "{summary}");
+    let counted: u64 = reasons.iter().map(|r| r["count"].as_u64().unwrap()).sum();
+    assert!(
+        counted >= 4,
+        "every candidate failed in the short-rods scenario: {summary}"
+    );
+}

@@ -197,7 +197,7 @@ pub fn ask(
     if st.generation >= state.generations {
         let stats = statistics(&state)?;
         let result = n.result(st, optim::nsga2::Termination::MaxGenerations);
-        let out = tune::finish(post, cfg, &result, stats, false, scenarios, common)?;
+        let out = tune::finish(post, cfg, &result, stats, false, scenarios, None, common)?;
         let _ = std::fs::remove_file(candidates_path(dir));
         return Ok(Asked::Finished(Box::new(out)));
     }

@@ -76,6 +76,24 @@ pub struct FailureReason {
 /// Examples kept per failure kind.
 const FAILURE_EXAMPLES: usize = 3;
 
+/// The failures of several evaluators, by kind: counts added, the first examples kept.
+pub fn merge_failure_reasons(
+    lists: impl IntoIterator<Item = Vec<FailureReason>>,
+) -> Vec<FailureReason> {
+    let mut out: Vec<FailureReason> = Vec::new();
+    for r in lists.into_iter().flatten() {
+        match out.iter_mut().find(|o| o.reason == r.reason) {
+            Some(o) => {
+                o.count += r.count;
+                let room = FAILURE_EXAMPLES.saturating_sub(o.examples.len());
+                o.examples.extend(r.examples.into_iter().take(room));
+            }
+            None => out.push(r),
+        }
+    }
+    out
+}
+
 thread_local! {
     static RUNNERS: RefCell<Vec<(usize, Runner)>> = const { RefCell::new(Vec::new()) };
 }

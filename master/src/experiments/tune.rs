@@ -189,6 +189,10 @@ pub struct TuneResult {
     /// The scenarios of a robust tuning (f1, f2 aggregated over them); `None` for the nominal.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub scenarios: Option<ScenarioSet>,
+    /// The failures of the tuning's closed loops (and of its runs afterwards), by kind; `None`
+    /// where this process did not see them (ask/tell, whose runs happen in `master evaluate`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure_reasons: Option<Vec<super::evaluator::FailureReason>>,
 }
 
 /// What a control engineer checks first in a response.
@@ -316,6 +320,11 @@ impl<'a> Fitness<'a> {
             ku,
             aggregate: set.aggregate,
         })
+    }
+
+    /// The evaluators of its closed loops.
+    pub fn evaluators(&self) -> impl Iterator<Item = &'a Evaluator> + '_ {
+        self.cases.iter().map(|c| c.0)
     }
 
     /// Closed loops per candidate (1, or the number of scenarios).
@@ -517,6 +526,11 @@ fn run_with(
     cfg: &TuneConfig,
     common: &Common,
 ) -> Result<TuneResult> {
+    // The failures of this tuning are those its evaluators see from now on.
+    let sources: Vec<&Evaluator> = fitness.evaluators().chain([post]).collect();
+    for e in &sources {
+        e.take_failure_reasons();
+    }
     let bar = common.bar(
         (cfg.pop * cfg.generations) as u64,
         &format!("step 2: NSGA-II ({})", cfg.label),
@@ -627,7 +641,16 @@ fn run_with(
         ));
     }
     let statistics = before.plus(problem.statistics());
-    let out = finish(post, cfg, &result, statistics, cancelled, scenarios, common)?;
+    let out = finish(
+        post,
+        cfg,
+        &result,
+        statistics,
+        cancelled,
+        scenarios,
+        Some(&sources),
+        common,
+    )?;
     if cancelled {
         let how = if cfg.label.starts_with("it2") && cfg.label != "it2_paper" {
             format!(
@@ -652,7 +675,9 @@ fn run_with(
 
 /// The files of a finished (or cancelled) tuning from NSGA-II's result: the Pareto set with
 /// each point's largest joint error from one full run on `post`, min f1, min f2, the usable
-/// compromise, their responses and figures, and `<label>_summary.json`.
+/// compromise, their responses and figures, and `<label>_summary.json`, with the failures that
+/// `failure_sources` saw (`None`: not seen by this process).
+#[allow(clippy::too_many_arguments)]
 pub fn finish(
     post: &Evaluator,
     cfg: &TuneConfig,
@@ -660,6 +685,7 @@ pub fn finish(
     statistics: Statistics,
     cancelled: bool,
     scenarios: Option<&ScenarioSet>,
+    failure_sources: Option<&[&Evaluator]>,
     common: &Common,
 ) -> Result<TuneResult> {
     let h = ControllerHandles::new(post)?;
@@ -709,8 +735,9 @@ pub fn finish(
         pareto,
         responses: Vec::new(),
         scenarios: scenarios.cloned(),
+        failure_reasons: None,
     };
-    write_files(post, &h, &mut out, common)?;
+    write_files(post, &h, &mut out, failure_sources, common)?;
     Ok(out)
 }
 
@@ -772,6 +799,7 @@ fn write_files(
     e: &Evaluator,
     h: &ControllerHandles,
     r: &mut TuneResult,
+    failure_sources: Option<&[&Evaluator]>,
     common: &Common,
 ) -> Result<()> {
     let label = r.config.label.clone();
@@ -871,6 +899,13 @@ fn write_files(
         .map(|(name, run)| (format!("{label}_{name}"), format!("{label}, {name}"), run))
         .collect();
     super::report::response_figures_shared(common, &sets)?;
-    output::write_json(&common.path(&format!("{label}_summary.json")), r)?;
+    // Every run of this tuning is done: its failures, by kind.
+    r.failure_reasons = failure_sources.map(|sources| {
+        super::evaluator::merge_failure_reasons(sources.iter().map(|e| e.take_failure_reasons()))
+    });
+    // Keys in order of name, as every summary of this folder has them.
+    let summary = serde_json::to_value(&*r)
+        .map_err(|err| Error::config(&label, format!("summary: {err}")))?;
+    output::write_json(&common.path(&format!("{label}_summary.json")), &summary)?;
     Ok(())
 }
