@@ -43,14 +43,6 @@ pub enum Error {
         /// Why.
         message: String,
     },
-    /// The reference trajectory could not be computed.
-    #[error("reference trajectory at t = {time}: {message}")]
-    Reference {
-        /// Time.
-        time: f64,
-        /// Why.
-        message: String,
-    },
 }
 
 fn messages_suffix(messages: &[String]) -> String {

@@ -421,13 +421,6 @@ impl RunResult {
         let j = self.columns.iter().position(|c| c == name)?;
         Some((0..self.n_rows()).map(|k| self.row(k)[j]).collect())
     }
-
-    /// The error e_i = q_ref_i - q_i of joint `i` (1..=3) over the rows, if both are recorded.
-    pub fn joint_error(&self, i: usize) -> Option<Vec<f64>> {
-        let q = self.column(&format!("q_{i}"))?;
-        let r = self.column(&format!("q_ref_{i}"))?;
-        Some(r.iter().zip(&q).map(|(a, b)| a - b).collect())
-    }
 }
 
 /// What an observer says after each recorded row.

@@ -246,8 +246,6 @@ pub enum WireError {
     FmuCall(String, String, String, u64, Vec<String>),
     /// `Error::Config`.
     Config(String, String),
-    /// `Error::Reference`.
-    Reference(u64, String),
 }
 
 const CALLS: [&str; 10] = [
@@ -288,9 +286,6 @@ impl WireError {
                 messages.clone(),
             ),
             Error::Config { origin, message } => WireError::Config(origin.clone(), message.clone()),
-            Error::Reference { time, message } => {
-                WireError::Reference(time.to_bits(), message.clone())
-            }
         }
     }
 
@@ -320,10 +315,6 @@ impl WireError {
                 }
             }
             WireError::Config(origin, message) => Error::Config { origin, message },
-            WireError::Reference(time, message) => Error::Reference {
-                time: f64::from_bits(time),
-                message,
-            },
         }
     }
 }

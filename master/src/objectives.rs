@@ -115,3 +115,11 @@ pub fn max_error_after(run: &RunResult, c: &ObjectiveColumns, after: f64) -> f64
         .flat_map(|r| (0..3).map(move |i| (r[c.q_ref[i]] - r[c.q[i]]).abs()))
         .fold(0.0, f64::max)
 }
+
+/// The error e_i = q_ref_i - q_i of joint `i` (1..=3) over the rows of `run`, if both are
+/// recorded (columns `q_i`, `q_ref_i`).
+pub fn joint_error(run: &RunResult, i: usize) -> Option<Vec<f64>> {
+    let q = run.column(&format!("q_{i}"))?;
+    let r = run.column(&format!("q_ref_{i}"))?;
+    Some(r.iter().zip(&q).map(|(a, b)| a - b).collect())
+}

@@ -15,10 +15,7 @@ pub fn samples(params: &RobotParams, t0: f64, h: f64, n: usize) -> Result<Vec<[f
             let t = t0 + k as f64 * h;
             traj.joint_reference(&kin, t)
                 .map(|r| [r.q.x, r.q.y, r.q.z, r.qd.x, r.qd.y, r.qd.z])
-                .map_err(|e| Error::Reference {
-                    time: t,
-                    message: e.to_string(),
-                })
+                .map_err(|e| Error::config("reference trajectory", format!("at t = {t}: {e}")))
         })
         .collect()
 }

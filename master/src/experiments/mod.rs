@@ -179,7 +179,7 @@ pub fn write_response(path: &Path, run: &cosim::runner::RunResult) -> Result<()>
     let mut series: Vec<Vec<f64>> = vec![t.clone()];
     for i in 1..=3 {
         columns.push(format!("e_{i}"));
-        series.push(run.joint_error(i).unwrap_or_default());
+        series.push(crate::objectives::joint_error(run, i).unwrap_or_default());
     }
     for name in ["tau", "q", "q_ref"] {
         for i in 1..=3 {

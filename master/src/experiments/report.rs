@@ -54,7 +54,7 @@ fn response_plots(title: &str, run: &RunResult) -> (Plot, Plot) {
         errors.series.push(Series::line(
             format!("joint {i}"),
             t.clone(),
-            run.joint_error(i).unwrap_or_default(),
+            crate::objectives::joint_error(run, i).unwrap_or_default(),
         ));
         torques.series.push(Series::line(
             format!("joint {i}"),
