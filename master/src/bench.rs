@@ -92,14 +92,11 @@ pub fn tuning(system: Arc<System>, candidates: usize, alpha: f64, ku: f64) -> Re
 
     use crate::experiments::{ControllerHandles, Evaluator};
 
-    let with = Evaluator::new(
-        Arc::clone(&system),
-        Some(crate::experiments::tune::LIMITS[0]),
-    )?;
+    let with = Evaluator::new(Arc::clone(&system), Some(crate::paper::LIMITS[0]))?;
     let without = Evaluator::new(system, None)?;
     let h = ControllerHandles::new(&with)?;
     // A seeded low-discrepancy-like spread over the box of docs/model.md 3.4 (no RNG dependency needed).
-    let (lo, hi) = crate::experiments::tune::BOUNDS;
+    let (lo, hi) = crate::paper::GAIN_BOUNDS;
     let xs: Vec<[f64; 4]> = (0..candidates)
         .map(|i| {
             let u = |d: usize| {

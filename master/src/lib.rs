@@ -5,6 +5,7 @@ pub mod direct;
 pub mod experiments;
 pub mod isolate;
 pub mod objectives;
+pub mod paper;
 pub mod paper_system;
 pub mod problem;
 pub mod reference;

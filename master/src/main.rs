@@ -594,7 +594,7 @@ fn with_pool(
     set_isolation(&run.system)?;
     let evaluators = Evaluators(
         Evaluator::new(Arc::clone(&system), None)?,
-        Evaluator::new(system, Some(master::experiments::tune::LIMITS[0]))?,
+        Evaluator::new(system, Some(master::paper::LIMITS[0]))?,
     );
     in_pool(run, |common| f(&evaluators, common))
 }
@@ -836,14 +836,17 @@ fn tune_with(
     let alpha = alpha
         .or(previous.as_ref().map(|p| p.alpha))
         .or(saved.as_ref().map(|s| s.best_alpha))
-        .unwrap_or(0.5);
+        .unwrap_or(master::paper::PAPER_ALPHA);
     let swept_ku = saved
         .as_ref()
         .and_then(|s| s.points.iter().find(|p| (p.alpha - alpha).abs() < 1e-9))
         .map(|p| p.ku);
-    let ku = match ku.or(previous.as_ref().map(|p| p.ku)).or(swept_ku) {
+    let ku = match ku
+        .or(previous.as_ref().map(|p| p.ku))
+        .or(swept_ku)
+        .or(master::paper::paper_ku(alpha))
+    {
         Some(k) => k,
-        None if (alpha - 0.5).abs() < 1e-12 => 44.0,
         None => {
             return Err(Error::config(
                 "tune",
@@ -927,12 +930,9 @@ fn tune_problem(run: &RunArgs, nsga: &NsgaArgs, path: &Path, label: Option<&str>
 
 /// alpha and Ku of `evaluate` and `ask`: as given, else the paper's 0.5 and 44.
 fn alpha_ku(p: &ProblemArgs) -> Result<(f64, f64)> {
-    let alpha = p.alpha.unwrap_or(master::experiments::sweep::PAPER_ALPHA);
-    let ku = match p.ku {
+    let alpha = p.alpha.unwrap_or(master::paper::PAPER_ALPHA);
+    let ku = match p.ku.or(master::paper::paper_ku(alpha)) {
         Some(k) => k,
-        None if alpha == master::experiments::sweep::PAPER_ALPHA => {
-            master::experiments::sweep::PAPER_KU
-        }
         None => {
             return Err(Error::config(
                 "--ku",
@@ -1102,7 +1102,7 @@ fn baseline(
             master::experiments::sweep::run(&e.0, &cfg, &scratch)?
                 .at(0.0)
                 .map(|p| p.ku)
-                .unwrap_or(44.0)
+                .unwrap_or(master::paper::PAPER_KU)
         }
     };
     let cfg = TuneConfig {
@@ -1192,8 +1192,8 @@ fn paper(
     }
     let cfg = TuneConfig {
         label: "it2_paper".into(),
-        alpha: master::experiments::sweep::PAPER_ALPHA,
-        ku: master::experiments::sweep::PAPER_KU,
+        alpha: master::paper::PAPER_ALPHA,
+        ku: master::paper::PAPER_KU,
         pop: nsga.pop,
         generations: nsga.generations,
         seed: nsga.seed,
@@ -1275,8 +1275,13 @@ fn bench_tuning(args: &SystemArgs, candidates: usize) -> Result<bool> {
     let system = Arc::new(System::new(config)?);
     // Throughput at the paper's step-2 setting (alpha 0.5, Ku 44), then the early stop's
     // saving where many candidates violate f1 <= 10 (a weak Ku).
-    for ku in [44.0, 4.0] {
-        let b = master::bench::tuning(Arc::clone(&system), candidates.max(2), 0.5, ku)?;
+    for ku in [master::paper::PAPER_KU, 4.0] {
+        let b = master::bench::tuning(
+            Arc::clone(&system),
+            candidates.max(2),
+            master::paper::PAPER_ALPHA,
+            ku,
+        )?;
         say!(
             "tuning evaluations (alpha 0.5, Ku {ku}, {} candidates over the box of docs/model.md 3.4):",
             b.candidates

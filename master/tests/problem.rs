@@ -48,6 +48,19 @@ fn the_paper_problems_read_as_the_paper_states_them() {
     assert_eq!((stop.objective, stop.above), (0, 10.0));
     assert!(p.system.is_none());
 
+    // The file and the paper's facts (master::paper) say the same.
+    assert_eq!(names, master::paper::GAINS);
+    let (lo, hi) = master::paper::GAIN_BOUNDS;
+    assert_eq!(bounds, (0..4).map(|i| (lo[i], hi[i])).collect::<Vec<_>>());
+    assert_eq!(
+        p.objectives
+            .iter()
+            .map(|o| o.upper.unwrap())
+            .collect::<Vec<_>>(),
+        master::paper::LIMITS
+    );
+    assert_eq!(stop.above, master::paper::LIMITS[0]);
+
     let usable = Problem::parse(problem::PAPER_USABLE, "paper_usable.toml").unwrap();
     assert_eq!(usable.variables, p.variables);
     assert_eq!(usable.objectives, p.objectives);
@@ -55,6 +68,7 @@ fn the_paper_problems_read_as_the_paper_states_them() {
     for (i, c) in usable.constraints.iter().enumerate() {
         assert_eq!(c.measure, Measure::MaxAbs);
         assert_eq!(c.signal, [format!("plant.q_{}", i + 1)]);
+        assert_eq!(c.upper, Some(master::paper::USABLE_MAX_ERROR));
         assert_eq!(c.upper, Some(1f64.to_radians()));
     }
     assert_eq!(usable.n_constraints(), 5);

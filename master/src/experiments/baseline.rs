@@ -114,7 +114,7 @@ pub fn pid(e: &Evaluator, cfg: &PidConfig, common: &Common) -> Result<PidResult>
             return Err(Error::config("pid", "cancelled (Ctrl-C)"));
         }
         evaluations += r.evaluations;
-        let names = ["Kp", "Ki", "Kd"];
+        let names = crate::paper::PID_GAINS;
         let on_bound: Vec<String> = r
             .on_bound
             .iter()

@@ -16,7 +16,7 @@ use crate::error::{Error, Result};
 use crate::output;
 
 /// The columns of a candidates file.
-pub const CANDIDATE_COLUMNS: [&str; 4] = ["Kp", "Kd", "Ki", "Ka"];
+pub const CANDIDATE_COLUMNS: [&str; 4] = crate::paper::GAINS;
 
 /// The columns of a results file: the candidate's row (0-based, in the candidates file), its
 /// gains, f1, f2, the constraint violation, how it ended and the FMU's message, then the two

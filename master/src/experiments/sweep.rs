@@ -27,10 +27,7 @@ const GRID: usize = 12;
 /// The gain margin of the revised rule: Ku = Ku_crit / 2 (6 dB).
 pub const GAIN_MARGIN: f64 = 2.0;
 
-/// The paper's step-1 result (Sec. 5): alpha 0.5, Ku 44.
-pub const PAPER_ALPHA: f64 = 0.5;
-/// See [`PAPER_ALPHA`].
-pub const PAPER_KU: f64 = 44.0;
+pub use crate::paper::{PAPER_ALPHA, PAPER_KU};
 
 /// Step-1 gains other than Ku: `[Kp, Kd, Ki, Ka] = [1, 1, 0, 1]`.
 const STEP1_GAINS: [f64; 4] = [1.0, 1.0, 0.0, 1.0];

@@ -20,12 +20,7 @@ use crate::error::{Error, Result};
 use crate::output;
 use crate::report::plot::{Plot, Series};
 
-/// The bounds of x = [Kp, Kd, Ki, Ka] (docs/model.md 3.4).
-pub const BOUNDS: ([f64; 4], [f64; 4]) = ([10.0, 0.0, 0.0, 0.0], [70.0, 5.0, 5.0, 5.0]);
-/// Constraint limits f1 <= 10, f2 <= 20.
-pub const LIMITS: [f64; 2] = [10.0, 20.0];
-/// A Pareto point is usable when its largest joint error is at most 1 deg (docs/model.md 3.5).
-pub const USABLE_MAX_ERROR: f64 = std::f64::consts::PI / 180.0;
+pub use crate::paper::{GAIN_BOUNDS as BOUNDS, LIMITS, USABLE_MAX_ERROR};
 
 /// Tuning settings.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -763,7 +758,7 @@ pub fn compromise_of(pareto: &[ParetoPoint]) -> Option<ParetoPoint> {
 }
 
 fn on_bounds(x: [f64; 4]) -> Vec<String> {
-    let names = ["Kp", "Kd", "Ki", "Ka"];
+    let names = crate::paper::GAINS;
     let mut out = Vec::new();
     for i in 0..4 {
         let span = BOUNDS.1[i] - BOUNDS.0[i];
@@ -803,8 +798,9 @@ fn write_files(
     common: &Common,
 ) -> Result<()> {
     let label = r.config.label.clone();
-    let cols: Vec<String> = ["Kp", "Kd", "Ki", "Ka", "f1", "f2"]
+    let cols: Vec<String> = crate::paper::GAINS
         .iter()
+        .chain(&["f1", "f2"])
         .map(|s| s.to_string())
         .collect();
     let data: Vec<f64> = r
