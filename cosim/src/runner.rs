@@ -533,20 +533,26 @@ impl Runner {
         if !reals.is_empty() {
             self.slaves[i].get_real(reals, &mut self.values[i][..reals.len()])?;
         }
-        if !integers.is_empty() {
-            let buf = &mut self.ints[..integers.len()];
-            self.slaves[i].get_integer(integers, buf)?;
-            for (slot, v) in self.values[i][reals.len()..].iter_mut().zip(buf.iter()) {
-                *slot = f64::from(*v);
+        // Integer, then Boolean values, after the Real ones, as exact f64 (a Boolean 0 or 1).
+        let mut start = reals.len();
+        for (vrs, boolean) in [(integers, false), (booleans, true)] {
+            if vrs.is_empty() {
+                continue;
             }
-        }
-        if !booleans.is_empty() {
-            let buf = &mut self.ints[..booleans.len()];
-            self.slaves[i].get_boolean(booleans, buf)?;
-            let start = reals.len() + integers.len();
+            let buf = &mut self.ints[..vrs.len()];
+            if boolean {
+                self.slaves[i].get_boolean(vrs, buf)?;
+            } else {
+                self.slaves[i].get_integer(vrs, buf)?;
+            }
             for (slot, v) in self.values[i][start..].iter_mut().zip(buf.iter()) {
-                *slot = f64::from(u8::from(*v != 0));
+                *slot = if boolean {
+                    f64::from(u8::from(*v != 0))
+                } else {
+                    f64::from(*v)
+                };
             }
+            start += vrs.len();
         }
         Ok(())
     }

@@ -238,71 +238,72 @@ impl Evaluator {
         self.run(settings, None)
     }
 
-    /// Evaluates `settings`: objectives of the run, early stop when the ITAE limit is passed.
-    pub fn evaluate(&self, settings: &[(ParamHandle, ParamValue)]) -> Outcome {
-        let Some(c) = self.columns else {
-            let why = "the system does not record q_i, q_ref_i and tau_i (i = 1..3)";
-            return Outcome {
-                objectives: Objectives {
-                    f1: f64::INFINITY,
-                    f2: f64::INFINITY,
-                    rmse: [f64::INFINITY; 3],
-                    rows: 0,
-                },
-                complete: false,
-                stopped_early: false,
-                failure: Some(why.into()),
-                fraction: 0.0,
-                max_abs_error: f64::INFINITY,
-            };
-        };
+    /// One counted evaluation run of `settings` with the evaluator's early stop: the run (or
+    /// `None` if it could not be made), why it failed if it did (an error, or an FMU that
+    /// ended it early), and the share of the communication points simulated.
+    fn counted_run(
+        &self,
+        settings: &[(ParamHandle, ParamValue)],
+    ) -> (Option<RunResult>, Option<String>, f64) {
         let total_rows = self.system.config().n_steps() + 1;
         let run = self.run(settings, self.early_stop.as_ref());
         self.counters.evaluations.fetch_add(1, Ordering::Relaxed);
-        let run = match run {
-            Ok(run) => run,
-            Err(e) => {
-                self.counters.failures.fetch_add(1, Ordering::Relaxed);
-                self.record_failure(settings, &e.to_string());
-                return Outcome {
-                    objectives: Objectives {
-                        f1: f64::INFINITY,
-                        f2: f64::INFINITY,
-                        rmse: [f64::INFINITY; 3],
-                        rows: 0,
-                    },
-                    complete: false,
-                    stopped_early: false,
-                    failure: Some(e.to_string()),
-                    fraction: 0.0,
-                    max_abs_error: f64::INFINITY,
-                };
+        let (run, failure) = match run {
+            Err(e) => (None, Some(e.to_string())),
+            Ok(run) => {
+                self.counters
+                    .steps
+                    .fetch_add(run.n_rows(), Ordering::Relaxed);
+                if run.stopped_by_observer {
+                    self.counters.early_stops.fetch_add(1, Ordering::Relaxed);
+                }
+                let failure = run
+                    .error
+                    .as_ref()
+                    .map(|e| e.to_string())
+                    .or_else(|| run.terminated_by.as_ref().map(ended_early));
+                (Some(run), failure)
             }
         };
-        let objectives = objectives::compute(&run, &c);
-        let max_abs_error = objectives::max_error_after(&run, &c, f64::NEG_INFINITY);
-        self.counters
-            .steps
-            .fetch_add(run.n_rows(), Ordering::Relaxed);
-        if run.stopped_by_observer {
-            self.counters.early_stops.fetch_add(1, Ordering::Relaxed);
-        }
-        let failure = run
-            .error
-            .as_ref()
-            .map(|e| e.to_string())
-            .or_else(|| run.terminated_by.as_ref().map(ended_early));
         if let Some(e) = &failure {
             self.counters.failures.fetch_add(1, Ordering::Relaxed);
             self.record_failure(settings, e);
         }
+        let fraction = run
+            .as_ref()
+            .map_or(0.0, |r| r.n_rows() as f64 / total_rows as f64);
+        (run, failure, fraction)
+    }
+
+    /// Evaluates `settings`: objectives of the run, early stop when the ITAE limit is passed.
+    pub fn evaluate(&self, settings: &[(ParamHandle, ParamValue)]) -> Outcome {
+        let failed = |why: String| Outcome {
+            objectives: Objectives {
+                f1: f64::INFINITY,
+                f2: f64::INFINITY,
+                rmse: [f64::INFINITY; 3],
+                rows: 0,
+            },
+            complete: false,
+            stopped_early: false,
+            failure: Some(why),
+            fraction: 0.0,
+            max_abs_error: f64::INFINITY,
+        };
+        let Some(c) = self.columns else {
+            return failed("the system does not record q_i, q_ref_i and tau_i (i = 1..3)".into());
+        };
+        let (run, failure, fraction) = self.counted_run(settings);
+        let Some(run) = run else {
+            return failed(failure.unwrap_or_default());
+        };
         Outcome {
-            objectives,
+            objectives: objectives::compute(&run, &c),
             complete: run.complete,
             stopped_early: run.stopped_by_observer,
             failure,
-            fraction: run.n_rows() as f64 / total_rows as f64,
-            max_abs_error,
+            fraction,
+            max_abs_error: objectives::max_error_after(&run, &c, f64::NEG_INFINITY),
         }
     }
 
@@ -313,44 +314,16 @@ impl Evaluator {
         settings: &[(ParamHandle, ParamValue)],
         resolved: &Resolved,
     ) -> ProblemOutcome {
-        let total_rows = self.system.config().n_steps() + 1;
-        let run = self.run(settings, self.early_stop.as_ref());
-        self.counters.evaluations.fetch_add(1, Ordering::Relaxed);
-        let run = match run {
-            Ok(run) => run,
-            Err(e) => {
-                self.counters.failures.fetch_add(1, Ordering::Relaxed);
-                self.record_failure(settings, &e.to_string());
-                return ProblemOutcome {
-                    measured: None,
-                    stopped_early: false,
-                    failure: Some(e.to_string()),
-                    fraction: 0.0,
-                    rows: 0,
-                };
-            }
-        };
-        self.counters
-            .steps
-            .fetch_add(run.n_rows(), Ordering::Relaxed);
-        if run.stopped_by_observer {
-            self.counters.early_stops.fetch_add(1, Ordering::Relaxed);
-        }
-        let failure = run
-            .error
-            .as_ref()
-            .map(|e| e.to_string())
-            .or_else(|| run.terminated_by.as_ref().map(ended_early));
-        if let Some(e) = &failure {
-            self.counters.failures.fetch_add(1, Ordering::Relaxed);
-            self.record_failure(settings, e);
-        }
+        let (run, failure, fraction) = self.counted_run(settings);
         ProblemOutcome {
-            measured: failure.is_none().then(|| resolved.measure(&run)),
-            stopped_early: run.stopped_by_observer,
+            measured: run
+                .as_ref()
+                .filter(|_| failure.is_none())
+                .map(|r| resolved.measure(r)),
+            stopped_early: run.as_ref().is_some_and(|r| r.stopped_by_observer),
             failure,
-            fraction: run.n_rows() as f64 / total_rows as f64,
-            rows: run.n_rows(),
+            fraction,
+            rows: run.as_ref().map_or(0, RunResult::n_rows),
         }
     }
 }

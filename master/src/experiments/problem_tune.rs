@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::Progress;
 use super::evaluator::{Evaluator, FailureReason};
-use super::tune::{Statistics, Status};
+use super::tune::{Scored, Statistics, Status};
 use crate::error::{Error, Result};
 use crate::problem::{Measured, Problem, Resolved};
 use cosim::runner::{ParamHandle, ParamValue, RunResult};
@@ -27,19 +27,6 @@ pub struct Settings {
     pub generations: usize,
     /// Seed.
     pub seed: u64,
-}
-
-/// A candidate's score and how its run ended.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Scored {
-    /// The objectives and the constraint violations NSGA-II sees.
-    pub evaluation: optim::problem::Evaluation,
-    /// How the run ended.
-    pub status: Status,
-    /// The FMU's message of a failed run.
-    pub message: Option<String>,
-    /// The run's early stops, failures and steps.
-    pub statistics: Statistics,
 }
 
 /// A problem's fitness on one system: the candidate's parameter values set on top of `fixed`.
