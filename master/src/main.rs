@@ -4,20 +4,19 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Parser, Subcommand};
 use cosim::runner::{Runner, StepControl, System};
-use cosim::system::{Algorithm, Override, SystemConfig};
+use cosim::system::Algorithm;
 use master::experiments::Common;
 use master::experiments::Evaluator;
 use master::experiments::baseline::{PidConfig, PidResult};
 use master::experiments::robustness::{self, RobustnessResult};
-use master::experiments::scenarios::{Aggregate, ScenarioSet};
+use master::experiments::scenarios::ScenarioSet;
 use master::experiments::sweep::{KuRule, SweepConfig, SweepResult};
 use master::experiments::tune::{TuneConfig, TuneResult};
 use master::objectives::{self, ObjectiveColumns};
 use master::paper_system::PAPER_SYSTEM;
 use master::{Error, Result, output};
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// `println!` that ends the process quietly when its reader has gone (`master ... | head`), as
 /// command-line tools do, instead of panicking on the broken pipe. Result files are written
@@ -37,6 +36,11 @@ macro_rules! say {
 
 mod cli;
 
+use cli::args::{NsgaArgs, NsgaTellArgs, ProblemArgs, RobustArgs, RunArgs, SystemArgs};
+use cli::session::{
+    Evaluators, fmu_dir, in_pool, load_system, pack_all, set_isolation, tune_run, with_pool,
+};
+
 /// FMI 2.0 co-simulation master for the PID-type IT2 fuzzy controller and the Delta robot
 /// (Lu & Liu 2016). Without --system it runs the paper's closed loop: the controller FMU
 /// (it2flc_controller.fmu) and the plant FMU (delta_robot.fmu), which it finds in the FMU
@@ -46,115 +50,6 @@ mod cli;
 struct Cli {
     #[command(subcommand)]
     command: Command,
-}
-
-#[derive(Args, Clone)]
-struct SystemArgs {
-    /// A system description (TOML); default: the paper's closed loop (see `master system`).
-    #[arg(long, value_name = "FILE")]
-    system: Option<PathBuf>,
-    /// Where the embedded system finds its FMUs (default: target/fmu when run inside the
-    /// project's workspace, where missing FMUs are built and packed; else `fmu` beside the
-    /// executable).
-    #[arg(long, value_name = "DIR")]
-    fmu_dir: Option<PathBuf>,
-    /// Override a parameter, e.g. --set controller.Kp=10.24 --set plant.m_payload=0.5;
-    /// also master.step and master.stop_time. Repeatable.
-    #[arg(long = "set", value_name = "FMU.VAR=VALUE")]
-    overrides: Vec<Override>,
-    /// Master algorithm (overrides the system's).
-    #[arg(long, value_enum)]
-    algorithm: Option<Algorithm>,
-    /// Print every message the FMUs log.
-    #[arg(long)]
-    verbose: bool,
-    /// Run closed loops in worker processes, so that an FMU that crashes or hangs fails only
-    /// its run; the default when the system holds an FMU that is not one of this project's
-    /// three (told by modelIdentifier and GUID).
-    #[arg(long, conflicts_with = "in_process")]
-    isolate: bool,
-    /// Run closed loops in this process even with FMUs that are not ours (no crash protection).
-    #[arg(long, conflicts_with = "run_timeout")]
-    in_process: bool,
-    /// Wall-clock limit of one closed-loop run; a run past it is killed and fails. Implies
-    /// isolation. Isolated runs without it have a limit of 600 s.
-    #[arg(long, value_name = "SECONDS", value_parser = cli::run_timeout)]
-    run_timeout: Option<f64>,
-}
-
-#[derive(Args, Clone)]
-struct RunArgs {
-    #[command(flatten)]
-    system: SystemArgs,
-    /// Output folder for CSV/JSON results and SVG figures.
-    #[arg(long, default_value = "results")]
-    out: PathBuf,
-    /// Worker threads for parallel closed-loop evaluations (default: all cores).
-    #[arg(long, value_parser = cli::threads)]
-    threads: Option<usize>,
-    /// No progress bars.
-    #[arg(long)]
-    quiet: bool,
-}
-
-#[derive(Args, Clone)]
-struct NsgaArgs {
-    /// NSGA-II population (paper: 200).
-    #[arg(long, default_value_t = 200, value_parser = cli::count(2))]
-    pop: usize,
-    /// NSGA-II generations (paper: 200).
-    #[arg(long = "gen", default_value_t = 200, value_parser = cli::count(1))]
-    generations: usize,
-    /// Random seed (NSGA-II and PSO).
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Simulate every candidate to the end instead of stopping once its running ITAE passes 10
-    /// (the paper's f1 <= 10 "to improve the computational efficiency").
-    #[arg(long)]
-    no_early_stop: bool,
-}
-
-/// Robust tuning: the scenarios each candidate runs and how their objectives combine.
-#[derive(Args, Clone)]
-struct RobustArgs {
-    /// Run each candidate in the scenarios of this TOML file (e.g.
-    /// master/scenarios/robustness.toml) and tune on their aggregated f1, f2 (files
-    /// it2_robust_*); see docs/scale-out.md.
-    #[arg(long, value_name = "FILE")]
-    scenarios: Option<PathBuf>,
-    /// How the scenarios' f1, f2 combine.
-    #[arg(long, value_enum, default_value = "mean")]
-    aggregate: Aggregate,
-}
-
-/// The problem `evaluate` and `ask` score candidates of (as `tune` takes it).
-#[derive(Args, Clone)]
-struct ProblemArgs {
-    /// Blurring degree (default: the paper's 0.5).
-    #[arg(long, value_parser = cli::alpha)]
-    alpha: Option<f64>,
-    /// Output scaling factor (default: the paper's 44 at alpha 0.5).
-    #[arg(long, value_parser = cli::positive)]
-    ku: Option<f64>,
-    /// Simulate every candidate to the end (no f1 early stop).
-    #[arg(long)]
-    no_early_stop: bool,
-    #[command(flatten)]
-    robust: RobustArgs,
-}
-
-/// The NSGA-II settings of `ask` (as `tune` takes them).
-#[derive(Args, Clone)]
-struct NsgaTellArgs {
-    /// NSGA-II population (paper: 200).
-    #[arg(long, default_value_t = 200, value_parser = cli::count(2))]
-    pop: usize,
-    /// NSGA-II generations (paper: 200).
-    #[arg(long = "gen", default_value_t = 200, value_parser = cli::count(1))]
-    generations: usize,
-    /// Random seed.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
 }
 
 #[derive(Subcommand)]
@@ -365,95 +260,6 @@ enum Command {
     },
 }
 
-/// The source tree this binary was built from, if the master runs inside it: only there may it
-/// build and pack missing FMUs itself (an installed binary has no sources to build from).
-fn workspace() -> Option<PathBuf> {
-    let root = fmu_pack::workspace_root().canonicalize().ok()?;
-    let cwd = std::env::current_dir().ok()?.canonicalize().ok()?;
-    (cwd.starts_with(&root) && root.join("fmu-pack").join("Cargo.toml").is_file()).then_some(root)
-}
-
-/// The FMU folder: `--fmu-dir`, else `target/fmu` of the workspace when run inside it, else the
-/// folder `fmu` beside the executable (an installed layout).
-fn fmu_dir(arg: &Option<PathBuf>) -> PathBuf {
-    if let Some(d) = arg {
-        return d.clone();
-    }
-    if workspace().is_some() {
-        return fmu_pack::default_fmu_dir();
-    }
-    std::env::current_exe()
-        .ok()
-        .and_then(|e| e.parent().map(|p| p.join("fmu")))
-        .unwrap_or_else(|| PathBuf::from("fmu"))
-}
-
-/// The command that makes the FMUs in `dir`, for messages.
-fn pack_command(dir: &Path) -> String {
-    format!(
-        "`cargo run --release -p fmu-pack -- {}` in the project's workspace (or `master pack \
-         --fmu-dir {0}` run from it)",
-        dir.display()
-    )
-}
-
-/// Builds and packs the project's FMUs into `dir`; only from inside the workspace.
-fn pack_all(dir: &Path) -> Result<Vec<PathBuf>> {
-    if workspace().is_none() {
-        return Err(Error::Fmu {
-            path: dir.to_path_buf(),
-            message: format!(
-                "packing needs the project's sources: run {}",
-                pack_command(dir)
-            ),
-        });
-    }
-    fmu_pack::build_and_pack_all(dir).map_err(|e| Error::Fmu {
-        path: dir.to_path_buf(),
-        message: format!("packing the FMUs failed: {e}"),
-    })
-}
-
-/// The system of the arguments. For the embedded one, missing FMUs are built and packed when
-/// the master runs inside its workspace, and are an error naming the command otherwise.
-fn load_system(args: &SystemArgs) -> Result<SystemConfig> {
-    let mut config = match &args.system {
-        Some(path) => SystemConfig::from_file(path)?,
-        None => {
-            let dir = fmu_dir(&args.fmu_dir);
-            let config = master::paper_system::paper(&dir);
-            let missing: Vec<PathBuf> = config
-                .fmu
-                .iter()
-                .map(|f| config.fmu_path(f))
-                .filter(|p| !p.is_file())
-                .collect();
-            if let Some(first) = missing.first() {
-                if workspace().is_none() {
-                    return Err(Error::Fmu {
-                        path: first.clone(),
-                        message: format!(
-                            "no such FMU file; make the FMUs with {}, or pass --fmu-dir",
-                            pack_command(&dir)
-                        ),
-                    });
-                }
-                eprintln!(
-                    "master: building and packing the FMUs into {}",
-                    dir.display()
-                );
-                pack_all(&dir)?;
-            }
-            config
-        }
-    };
-    config.apply(&args.overrides)?;
-    if let Some(a) = args.algorithm {
-        config.algorithm = a;
-    }
-    Ok(config)
-}
-
 #[derive(serde::Serialize)]
 struct Summary<'a> {
     complete: bool,
@@ -545,88 +351,6 @@ fn simulate(args: &SystemArgs, out: &Path) -> Result<bool> {
         json.display()
     );
     Ok(run.complete || (run.terminated_by.is_some() && run.error.is_none()))
-}
-
-/// Sets the isolation policy of `--isolate`, `--in-process` and `--run-timeout`.
-fn set_isolation(args: &SystemArgs) -> Result<()> {
-    use master::isolate::{Mode, Policy};
-    let run_timeout = match args.run_timeout {
-        None => None,
-        Some(s) if s.is_finite() && s > 0.0 && s <= cli::MAX_RUN_TIMEOUT => {
-            Some(std::time::Duration::from_secs_f64(s))
-        }
-        Some(s) => {
-            return Err(Error::config(
-                "--run-timeout",
-                format!("{s}: must be a positive number of seconds"),
-            ));
-        }
-    };
-    let mode = match (args.isolate, args.in_process) {
-        (true, _) => Mode::Isolated,
-        (_, true) => Mode::InProcess,
-        _ => Mode::Auto,
-    };
-    master::isolate::set_policy(Policy {
-        mode,
-        run_timeout,
-        verbose: args.verbose,
-    });
-    Ok(())
-}
-
-/// One tuning; the failures of its runs, by kind, are in its summary as `failure_reasons`.
-fn tune_run(e: &Evaluator, cfg: &TuneConfig, common: &Common) -> Result<TuneResult> {
-    master::experiments::tune::run(e, cfg, common)
-}
-
-/// The evaluators of an experiment: without (0) and with (1) the f1 early stop.
-struct Evaluators(Evaluator, Evaluator);
-
-fn with_pool(
-    run: &RunArgs,
-    f: impl FnOnce(&Evaluators, &Common) -> Result<bool> + Send,
-) -> Result<bool> {
-    master::logcapture::install();
-    master::logcapture::set_echo(run.system.verbose);
-    let config = load_system(&run.system)?;
-    let system = Arc::new(System::new(config)?);
-    set_isolation(&run.system)?;
-    let evaluators = Evaluators(
-        Evaluator::new(Arc::clone(&system), None)?,
-        Evaluator::new(system, Some(master::paper::LIMITS[0]))?,
-    );
-    in_pool(run, |common| f(&evaluators, common))
-}
-
-/// Runs `f` in the thread pool of `--threads`, with Ctrl-C setting the cancel flag and the
-/// output folder made; the workers of isolated runs are stopped at the end.
-fn in_pool(run: &RunArgs, f: impl FnOnce(&Common) -> Result<bool> + Send) -> Result<bool> {
-    let cancel = Arc::new(AtomicBool::new(false));
-    let flag = Arc::clone(&cancel);
-    let _ = ctrlc::set_handler(move || {
-        if flag.swap(true, Ordering::SeqCst) {
-            cosim::unpack::remove_this_process_folder();
-            std::process::exit(130);
-        }
-        eprintln!("\nmaster: stopping after this generation (Ctrl-C again to quit at once)");
-    });
-    let common = Common {
-        out_dir: run.out.clone(),
-        progress: !run.quiet,
-        cancel,
-    };
-    std::fs::create_dir_all(&common.out_dir).map_err(|e| Error::io(&common.out_dir, e))?;
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = run.threads {
-        builder = builder.num_threads(n.max(1));
-    }
-    let pool = builder
-        .build()
-        .map_err(|e| Error::config("--threads", e.to_string()))?;
-    let result = pool.install(|| f(&common));
-    pool.broadcast(|_| master::isolate::stop_this_threads_workers());
-    result
 }
 
 fn sweep(e: &Evaluator, alpha_step: f64, common: &Common) -> Result<SweepResult> {

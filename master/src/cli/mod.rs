@@ -106,4 +106,6 @@ pub fn run_timeout(s: &str) -> Result<f64, String> {
     }
 }
 
+pub mod args;
+pub mod session;
 pub mod tune_problem;

@@ -1,0 +1,116 @@
+//! The argument groups that several commands share.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use cosim::system::{Algorithm, Override};
+use master::experiments::scenarios::Aggregate;
+
+#[derive(Args, Clone)]
+pub struct SystemArgs {
+    /// A system description (TOML); default: the paper's closed loop (see `master system`).
+    #[arg(long, value_name = "FILE")]
+    pub system: Option<PathBuf>,
+    /// Where the embedded system finds its FMUs (default: target/fmu when run inside the
+    /// project's workspace, where missing FMUs are built and packed; else `fmu` beside the
+    /// executable).
+    #[arg(long, value_name = "DIR")]
+    pub fmu_dir: Option<PathBuf>,
+    /// Override a parameter, e.g. --set controller.Kp=10.24 --set plant.m_payload=0.5;
+    /// also master.step and master.stop_time. Repeatable.
+    #[arg(long = "set", value_name = "FMU.VAR=VALUE")]
+    pub overrides: Vec<Override>,
+    /// Master algorithm (overrides the system's).
+    #[arg(long, value_enum)]
+    pub algorithm: Option<Algorithm>,
+    /// Print every message the FMUs log.
+    #[arg(long)]
+    pub verbose: bool,
+    /// Run closed loops in worker processes, so that an FMU that crashes or hangs fails only
+    /// its run; the default when the system holds an FMU that is not one of this project's
+    /// three (told by modelIdentifier and GUID).
+    #[arg(long, conflicts_with = "in_process")]
+    pub isolate: bool,
+    /// Run closed loops in this process even with FMUs that are not ours (no crash protection).
+    #[arg(long, conflicts_with = "run_timeout")]
+    pub in_process: bool,
+    /// Wall-clock limit of one closed-loop run; a run past it is killed and fails. Implies
+    /// isolation. Isolated runs without it have a limit of 600 s.
+    #[arg(long, value_name = "SECONDS", value_parser = crate::cli::run_timeout)]
+    pub run_timeout: Option<f64>,
+}
+
+#[derive(Args, Clone)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub system: SystemArgs,
+    /// Output folder for CSV/JSON results and SVG figures.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// Worker threads for parallel closed-loop evaluations (default: all cores).
+    #[arg(long, value_parser = crate::cli::threads)]
+    pub threads: Option<usize>,
+    /// No progress bars.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+#[derive(Args, Clone)]
+pub struct NsgaArgs {
+    /// NSGA-II population (paper: 200).
+    #[arg(long, default_value_t = 200, value_parser = crate::cli::count(2))]
+    pub pop: usize,
+    /// NSGA-II generations (paper: 200).
+    #[arg(long = "gen", default_value_t = 200, value_parser = crate::cli::count(1))]
+    pub generations: usize,
+    /// Random seed (NSGA-II and PSO).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Simulate every candidate to the end instead of stopping once its running ITAE passes 10
+    /// (the paper's f1 <= 10 "to improve the computational efficiency").
+    #[arg(long)]
+    pub no_early_stop: bool,
+}
+
+/// Robust tuning: the scenarios each candidate runs and how their objectives combine.
+#[derive(Args, Clone)]
+pub struct RobustArgs {
+    /// Run each candidate in the scenarios of this TOML file (e.g.
+    /// master/scenarios/robustness.toml) and tune on their aggregated f1, f2 (files
+    /// it2_robust_*); see docs/scale-out.md.
+    #[arg(long, value_name = "FILE")]
+    pub scenarios: Option<PathBuf>,
+    /// How the scenarios' f1, f2 combine.
+    #[arg(long, value_enum, default_value = "mean")]
+    pub aggregate: Aggregate,
+}
+
+/// The problem `evaluate` and `ask` score candidates of (as `tune` takes it).
+#[derive(Args, Clone)]
+pub struct ProblemArgs {
+    /// Blurring degree (default: the paper's 0.5).
+    #[arg(long, value_parser = crate::cli::alpha)]
+    pub alpha: Option<f64>,
+    /// Output scaling factor (default: the paper's 44 at alpha 0.5).
+    #[arg(long, value_parser = crate::cli::positive)]
+    pub ku: Option<f64>,
+    /// Simulate every candidate to the end (no f1 early stop).
+    #[arg(long)]
+    pub no_early_stop: bool,
+    #[command(flatten)]
+    pub robust: RobustArgs,
+}
+
+/// The NSGA-II settings of `ask` (as `tune` takes them).
+#[derive(Args, Clone)]
+pub struct NsgaTellArgs {
+    /// NSGA-II population (paper: 200).
+    #[arg(long, default_value_t = 200, value_parser = crate::cli::count(2))]
+    pub pop: usize,
+    /// NSGA-II generations (paper: 200).
+    #[arg(long = "gen", default_value_t = 200, value_parser = crate::cli::count(1))]
+    pub generations: usize,
+    /// Random seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
