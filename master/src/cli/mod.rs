@@ -107,5 +107,15 @@ pub fn run_timeout(s: &str) -> Result<f64, String> {
 }
 
 pub mod args;
+pub mod baseline;
+pub mod bench;
+pub mod files;
+pub mod paper;
+pub mod prelude;
+pub mod robustness;
+pub mod scale_out;
 pub mod session;
+pub mod simulate;
+pub mod sweep;
+pub mod tune;
 pub mod tune_problem;

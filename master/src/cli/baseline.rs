@@ -1,0 +1,67 @@
+//! `master baseline`: the PSO-tuned PID and the type-1 FLC.
+
+use super::prelude::*;
+
+pub fn baseline(
+    e: &Evaluators,
+    nsga: &NsgaArgs,
+    pid_swarm: usize,
+    pid_iterations: usize,
+    ku_type1: Option<f64>,
+    common: &Common,
+) -> Result<(PidResult, TuneResult)> {
+    let cfg = PidConfig {
+        swarm: pid_swarm,
+        iterations: pid_iterations,
+        seed: nsga.seed,
+        ..Default::default()
+    };
+    let pid = master::experiments::baseline::pid(&e.0, &cfg, common)?;
+    say!(
+        "baseline PID (PSO on f1): Kp {:.3} Ki {:.3} Kd {:.4}: f1 {:.4}, f2 {:.4}{}",
+        pid.gains[0],
+        pid.gains[1],
+        pid.gains[2],
+        pid.f1,
+        pid.f2,
+        if pid.on_bound.is_empty() {
+            String::new()
+        } else {
+            format!(" (on a bound: {})", pid.on_bound.join(", "))
+        }
+    );
+    let swept = match ku_type1 {
+        Some(_) => None,
+        None => saved_sweep(common, &e.0)?.and_then(|s| s.at(0.0).map(|p| p.ku)),
+    };
+    let ku = match ku_type1.or(swept) {
+        Some(k) => k,
+        None => {
+            let cfg = SweepConfig {
+                alpha_step: 1.0,
+                ..Default::default()
+            };
+            let scratch = Common {
+                out_dir: common.path("type1_step1"),
+                ..common.clone()
+            };
+            master::experiments::sweep::run(&e.0, &cfg, &scratch)?
+                .at(0.0)
+                .map(|p| p.ku)
+                .unwrap_or(master::paper::PAPER_KU)
+        }
+    };
+    let cfg = TuneConfig {
+        label: "type1".into(),
+        alpha: 0.0,
+        ku,
+        pop: nsga.pop,
+        generations: nsga.generations,
+        seed: nsga.seed,
+        resume: false,
+    };
+    let evaluator = if nsga.no_early_stop { &e.0 } else { &e.1 };
+    let t = tune_run(evaluator, &cfg, common)?;
+    print_tune(&t, common)?;
+    Ok((pid, t))
+}

@@ -1,0 +1,66 @@
+//! `master bench`: the FMI loop against direct calls, and tuning throughput.
+
+use super::prelude::*;
+
+pub fn bench_tuning(args: &SystemArgs, candidates: usize) -> Result<bool> {
+    master::logcapture::install();
+    let config = load_system(args)?;
+    let system = Arc::new(System::new(config)?);
+    // Throughput at the paper's step-2 setting (alpha 0.5, Ku 44), then the early stop's
+    // saving where many candidates violate f1 <= 10 (a weak Ku).
+    for ku in [master::paper::PAPER_KU, 4.0] {
+        let b = master::bench::tuning(
+            Arc::clone(&system),
+            candidates.max(2),
+            master::paper::PAPER_ALPHA,
+            ku,
+        )?;
+        say!(
+            "tuning evaluations (alpha 0.5, Ku {ku}, {} candidates over the box of docs/model.md 3.4):",
+            b.candidates
+        );
+        say!("  1 thread:  {:.1} evaluations/s", b.evals_per_second_1);
+        say!(
+            "  2 threads: {:.1} evaluations/s (scaling {:.2})",
+            b.evals_per_second_2,
+            b.scaling
+        );
+        say!(
+            "  early stop at running ITAE > 10: {:.3} s vs {:.3} s without ({:.1} % saved; {} of {} runs stopped; {} vs {} steps)",
+            b.with_early_stop,
+            b.without_early_stop,
+            100.0 * (1.0 - b.with_early_stop / b.without_early_stop),
+            b.early_stops,
+            b.candidates,
+            b.steps.0,
+            b.steps.1
+        );
+    }
+    Ok(true)
+}
+
+pub fn bench(args: &SystemArgs, repeats: usize) -> Result<bool> {
+    let config = load_system(args)?;
+    let system_size = config.fmu.len();
+    let system = Arc::new(System::new(config)?);
+    let b = master::bench::closed_loop(system, repeats.max(1))?;
+    say!(
+        "closed loop, 4,000 steps, {} repetitions each, interleaved:",
+        b.repeats
+    );
+    say!(
+        "  through FMI ({} FMUs, rust-fmi import): median {:.3} ms",
+        system_size,
+        b.fmi_median * 1e3
+    );
+    say!(
+        "  direct library calls:                  median {:.3} ms",
+        b.direct_median * 1e3
+    );
+    say!("  ratio FMI / direct:                    {:.3}", b.ratio);
+    say!(
+        "  closed loops per second on one core:   {:.1}",
+        b.fmi_loops_per_second
+    );
+    Ok(true)
+}

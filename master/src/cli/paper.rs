@@ -1,0 +1,97 @@
+//! `master paper`: the whole paper in order, and its report.
+
+use super::prelude::*;
+
+pub fn paper(
+    e: &Evaluators,
+    nsga: &NsgaArgs,
+    alpha_step: f64,
+    pid_swarm: usize,
+    pid_iterations: usize,
+    common: &Common,
+) -> Result<bool> {
+    let start = std::time::Instant::now();
+    let s = sweep(&e.0, alpha_step, common)?;
+    // Step 2 at our step-1 alpha and Ku, then at the paper's (docs/model.md 3.4).
+    let t = tune(e, nsga, Some(s.best_alpha), Some(s.best_ku), false, common)?;
+    if t.cancelled {
+        return Ok(false);
+    }
+    let cfg = TuneConfig {
+        label: "it2_paper".into(),
+        alpha: master::paper::PAPER_ALPHA,
+        ku: master::paper::PAPER_KU,
+        pop: nsga.pop,
+        generations: nsga.generations,
+        seed: nsga.seed,
+        resume: false,
+    };
+    let evaluator = if nsga.no_early_stop { &e.0 } else { &e.1 };
+    let t_paper = tune_run(evaluator, &cfg, common)?;
+    print_tune(&t_paper, common)?;
+    if t_paper.cancelled {
+        return Ok(false);
+    }
+    // Step 2 at the paper's alpha and Ku with the tracking constraint the paper lacks
+    // (master/problems/paper_usable.toml): every point of its front tracks within 1 deg.
+    let usable =
+        master::problem::Problem::parse(master::problem::PAPER_USABLE, "paper_usable.toml")?;
+    let usable = tune_problem::prepare(usable, e.0.system().config().clone())?;
+    let t_usable = tune_problem::run(
+        &usable,
+        &master::experiments::problem_tune::Settings {
+            label: "it2_usable".into(),
+            pop: nsga.pop,
+            generations: nsga.generations,
+            seed: nsga.seed,
+        },
+        !nsga.no_early_stop,
+        &[
+            ("controller.mode", cosim::runner::ParamValue::Integer(0)),
+            (
+                "controller.alpha",
+                cosim::runner::ParamValue::Real(cfg.alpha),
+            ),
+            ("controller.Ku", cosim::runner::ParamValue::Real(cfg.ku)),
+        ],
+        &common.out_dir,
+        &tune_problem::Bar::new(common.progress),
+        common.cancel.clone(),
+    )?;
+    if t_usable.cancelled {
+        return Ok(false);
+    }
+    let (pid, type1) = baseline(
+        e,
+        nsga,
+        pid_swarm,
+        pid_iterations,
+        s.at(0.0).map(|p| p.ku),
+        common,
+    )?;
+    if type1.cancelled {
+        eprintln!("master: paper interrupted; report.md not written");
+        return Ok(false);
+    }
+    let controllers = robustness::controllers(Some(&t), Some(&type1), Some(&pid));
+    let rob = robustness_study(e, &controllers, &[], common)?;
+    let wall = start.elapsed().as_secs_f64();
+    master::experiments::report::write(
+        common,
+        &master::experiments::report::ReportInputs {
+            sweep: Some(&s),
+            it2: Some(&t),
+            it2_paper: Some(&t_paper),
+            it2_usable: Some((&usable.problem, &t_usable)),
+            type1: Some(&type1),
+            pid: Some(&pid),
+            robustness: Some(&rob),
+            wall_seconds: wall,
+        },
+    )?;
+    say!(
+        "paper: done in {wall:.1} s; see {}",
+        common.path("report.md").display()
+    );
+    Ok(true)
+}

@@ -1,0 +1,201 @@
+//! `master tune`: step 2 on the paper's problem (nominal or robust) or on a problem file.
+
+use super::prelude::*;
+
+/// Prints a tuning's outcome; an error when every closed loop failed (the summary, written,
+/// says why in `failure_reasons`): such a tuning has no result, whatever its files hold.
+pub fn print_tune(t: &TuneResult, common: &Common) -> Result<()> {
+    say!(
+        "step 2 ({}): {} Pareto points from {} closed loops ({} stopped early, {} failed)",
+        t.config.label,
+        t.pareto.len(),
+        t.evaluations,
+        t.early_stops,
+        t.failures
+    );
+    for (name, p) in [
+        ("min f1", t.min_f1),
+        ("min f2", t.min_f2),
+        ("compromise", t.compromise),
+    ] {
+        if let Some(p) = p {
+            say!(
+                "  {name:<10} Kp {:.4} Kd {:.4} Ki {:.4} Ka {:.4}: f1 {:.4}, f2 {:.4}",
+                p.kp,
+                p.kd,
+                p.ki,
+                p.ka,
+                p.f1,
+                p.f2
+            );
+        }
+    }
+    say!(
+        "  wrote {}",
+        common
+            .path(&format!("{}_pareto.csv", t.config.label))
+            .display()
+    );
+    if t.evaluations > 0 && t.failures == t.evaluations {
+        return Err(Error::config(
+            &t.config.label,
+            format!(
+                "every one of the {} closed loops failed, so the tuning has no result; why is in \
+                 failure_reasons of {}",
+                t.evaluations,
+                common
+                    .path(&format!("{}_summary.json", t.config.label))
+                    .display()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+pub fn tune(
+    e: &Evaluators,
+    nsga: &NsgaArgs,
+    alpha: Option<f64>,
+    ku: Option<f64>,
+    resume: bool,
+    common: &Common,
+) -> Result<TuneResult> {
+    tune_with(e, nsga, alpha, ku, resume, None, common)
+}
+
+/// The scenario set of `--scenarios`/`--aggregate`, if given.
+pub fn scenario_set(r: &RobustArgs) -> Result<Option<ScenarioSet>> {
+    r.scenarios
+        .as_deref()
+        .map(|path| {
+            Ok(ScenarioSet {
+                scenarios: master::experiments::scenarios::load(path)?,
+                aggregate: r.aggregate,
+            })
+        })
+        .transpose()
+}
+
+/// `tune`, robust over `scenarios` when given (label `it2_robust`).
+pub fn tune_with(
+    e: &Evaluators,
+    nsga: &NsgaArgs,
+    alpha: Option<f64>,
+    ku: Option<f64>,
+    resume: bool,
+    scenarios: Option<&ScenarioSet>,
+    common: &Common,
+) -> Result<TuneResult> {
+    let label = if scenarios.is_some() {
+        "it2_robust"
+    } else {
+        "it2"
+    };
+    // A resumed run takes alpha and Ku from the interrupted one (and checks the rest).
+    let previous = resume
+        .then(|| master::experiments::tune::saved_identity(common, label))
+        .flatten();
+    let (alpha_given, ku_given) = (alpha.is_some(), ku.is_some());
+    let saved = if alpha.is_some() && ku.is_some() {
+        None
+    } else {
+        saved_sweep(common, &e.0)?
+    };
+    let alpha = alpha
+        .or(previous.as_ref().map(|p| p.alpha))
+        .or(saved.as_ref().map(|s| s.best_alpha))
+        .unwrap_or(master::paper::PAPER_ALPHA);
+    let swept_ku = saved
+        .as_ref()
+        .and_then(|s| s.points.iter().find(|p| (p.alpha - alpha).abs() < 1e-9))
+        .map(|p| p.ku);
+    let ku = match ku
+        .or(previous.as_ref().map(|p| p.ku))
+        .or(swept_ku)
+        .or(master::paper::paper_ku(alpha))
+    {
+        Some(k) => k,
+        None => {
+            return Err(Error::config(
+                "tune",
+                format!(
+                    "no Ku for alpha = {alpha}: give --ku, or run `master sweep` into --out first"
+                ),
+            ));
+        }
+    };
+    if previous.is_none() && saved.is_some() {
+        let from = |given: bool| if given { "given" } else { "from sweep.json" };
+        say!(
+            "tune: alpha {alpha} ({}), Ku {ku} ({}) in {}",
+            from(alpha_given),
+            from(ku_given),
+            common.out_dir.display()
+        );
+    }
+    let cfg = TuneConfig {
+        label: label.into(),
+        alpha,
+        ku,
+        pop: nsga.pop,
+        generations: nsga.generations,
+        seed: nsga.seed,
+        resume,
+    };
+    let evaluator = if nsga.no_early_stop { &e.0 } else { &e.1 };
+    let t = match scenarios {
+        None => tune_run(evaluator, &cfg, common)?,
+        Some(set) => {
+            master::experiments::tune::run_robust(&e.0, set, evaluator.early_stop_f1, &cfg, common)?
+        }
+    };
+    print_tune(&t, common)?;
+    Ok(t)
+}
+
+/// `tune --problem FILE`: the problem and its system are read and checked before anything
+/// runs.
+pub fn tune_problem(
+    run: &RunArgs,
+    nsga: &NsgaArgs,
+    path: &Path,
+    label: Option<&str>,
+) -> Result<bool> {
+    master::logcapture::install();
+    master::logcapture::set_echo(run.system.verbose);
+    let problem = master::problem::Problem::from_file(path)?;
+    let mut config = tune_problem::system_config(&problem, run.system.system.as_deref(), || {
+        load_system(&run.system)
+    })?;
+    if problem.system.is_some() {
+        config.apply(&run.system.overrides)?;
+        if let Some(a) = run.system.algorithm {
+            config.algorithm = a;
+        }
+    }
+    let prepared = tune_problem::prepare(problem, config)?;
+    set_isolation(&run.system)?;
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+    let settings = master::experiments::problem_tune::Settings {
+        label: label
+            .map(str::to_string)
+            .or(stem)
+            .unwrap_or_else(|| "problem".into()),
+        pop: nsga.pop,
+        generations: nsga.generations,
+        seed: nsga.seed,
+    };
+    in_pool(run, |common| {
+        let bar = tune_problem::Bar::new(common.progress);
+        tune_problem::run(
+            &prepared,
+            &settings,
+            !nsga.no_early_stop,
+            &[],
+            &common.out_dir,
+            &bar,
+            common.cancel.clone(),
+        )
+        .map(|t| !t.cancelled)
+    })
+}
