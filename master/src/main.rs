@@ -76,7 +76,7 @@ enum Command {
         /// variables, objectives, constraints and early stop, on its system (or --system, or
         /// the embedded loop). E.g. master/problems/paper.toml.
         #[arg(long = "problem", value_name = "FILE",
-              conflicts_with_all = ["alpha", "ku", "resume", "scenarios"])]
+              conflicts_with_all = ["alpha", "ku", "scenarios"])]
         problem_file: Option<PathBuf>,
         /// File-name prefix of a problem's results (default: the problem file's name).
         #[arg(long, value_name = "NAME", requires = "problem_file", value_parser = cli::label)]
@@ -274,8 +274,9 @@ fn main() -> ExitCode {
             nsga,
             problem_file: Some(path),
             label,
+            resume,
             ..
-        } => tune_problem(run, nsga, path, label.as_deref()),
+        } => tune_problem(run, nsga, path, label.as_deref(), *resume),
         Command::Tune {
             run,
             nsga,

@@ -162,3 +162,46 @@ fn a_problem_that_cannot_be_evaluated_is_refused_before_anything_is_written() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("give one"), "{stderr}");
 }
+
+#[test]
+fn a_resumed_problem_tuning_ends_at_the_front_of_an_uninterrupted_one() {
+    let whole = common::scratch("problem_tune_whole");
+    let parts = common::scratch("problem_tune_parts");
+    let paper = problem("paper.toml");
+    let paper = paper.to_str().unwrap();
+    let args = |generations: &'static str| {
+        [
+            "tune",
+            "--problem",
+            paper,
+            "--pop",
+            "10",
+            "--gen",
+            generations,
+        ]
+    };
+    common::run_master(&args("4"), &whole);
+    common::run_master(&args("2"), &parts);
+    common::run_master(&[&args("4")[..], &["--resume"]].concat(), &parts);
+    for file in ["paper_pareto.csv", "paper_hypervolume.csv"] {
+        assert_eq!(read(&whole.join(file)), read(&parts.join(file)), "{file}");
+    }
+    let summary = |dir: &Path| -> serde_json::Value {
+        serde_json::from_str(&read(&dir.join("paper_summary.json"))).unwrap()
+    };
+    let (a, b) = (summary(&whole), summary(&parts));
+    for key in ["evaluations", "early_stops", "failures", "steps", "pareto"] {
+        assert_eq!(a[key], b[key], "{key}");
+    }
+    // Another seed is another run: refused, naming what differs.
+    let o = common::master_command(
+        &[&args("6")[..], &["--resume", "--seed", "2"]].concat(),
+        &parts,
+    )
+    .arg("--quiet")
+    .output()
+    .unwrap();
+    assert!(!o.status.success());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("another seed"), "{stderr}");
+}

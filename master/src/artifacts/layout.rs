@@ -39,6 +39,17 @@ impl Layout {
         self.dir.join(format!("{label}_hypervolume.csv"))
     }
 
+    /// The NSGA-II checkpoint of tuning `label` (state after the last generation done).
+    pub fn checkpoint_json(&self, label: &str) -> PathBuf {
+        self.dir.join(format!("{label}_checkpoint.json"))
+    }
+
+    /// What tuning `label` depends on (problem fingerprint, population, seed), checked by a
+    /// resume.
+    pub fn run_json(&self, label: &str) -> PathBuf {
+        self.dir.join(format!("{label}_run.json"))
+    }
+
     /// The recorded signals of point `point` (`min_<objective>`, `compromise`) of tuning
     /// `label` in a full run.
     pub fn response_csv(&self, label: &str, point: &str) -> PathBuf {

@@ -46,6 +46,7 @@ pub fn paper(
             seed: nsga.seed,
         },
         !nsga.no_early_stop,
+        false,
         &[
             ("controller.mode", cosim::runner::ParamValue::Integer(0)),
             (

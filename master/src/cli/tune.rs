@@ -160,6 +160,7 @@ pub fn tune_problem(
     nsga: &NsgaArgs,
     path: &Path,
     label: Option<&str>,
+    resume: bool,
 ) -> Result<bool> {
     master::logcapture::install();
     master::logcapture::set_echo(run.system.verbose);
@@ -191,6 +192,7 @@ pub fn tune_problem(
             &prepared,
             &settings,
             !nsga.no_early_stop,
+            resume,
             &[],
             &common.out_dir,
             &bar,

@@ -93,10 +93,12 @@ pub fn prepare(problem: Problem, config: SystemConfig) -> Result<Prepared> {
 
 /// Runs the tuning with the parameters `fixed` (by `fmu.variable`) set in every run before
 /// the candidate's, writes its files and prints where they are.
+#[allow(clippy::too_many_arguments)]
 pub fn run(
     p: &Prepared,
     settings: &Settings,
     early_stop: bool,
+    resume: bool,
     fixed: &[(&str, ParamValue)],
     out: &Path,
     progress: &dyn master::experiments::Progress,
@@ -109,16 +111,74 @@ pub fn run(
     };
     let tuning_evaluator = Evaluator::for_problem(Arc::clone(&p.system), stop)?;
     let post_evaluator = Evaluator::for_problem(Arc::clone(&p.system), None)?;
+    let fixed_text: Vec<String> = fixed.iter().map(|(v, x)| format!("{v}={x:?}")).collect();
     let fixed = fixed
         .iter()
         .map(|(path, v)| Ok((p.system.parameter(path)?, *v)))
         .collect::<Result<Vec<_>>>()?;
     let fitness = Fitness::new(&p.problem, &p.resolved, &tuning_evaluator, fixed.clone())?;
     let post = Fitness::new(&p.problem, &p.resolved, &post_evaluator, fixed)?;
-    let (tuning, runs) = problem_tune::run(&fitness, &post, settings, progress, cancel)?;
     let system_text = tuning_evaluator.system_text();
     let fingerprint = p.problem.fingerprint(&system_text);
     let layout = Layout::new(out);
+    let label = &settings.label;
+    // What the run depends on beyond --gen: a resume must find the same.
+    let identity = serde_json::json!({
+        "problem": fingerprint,
+        "pop": settings.pop,
+        "seed": settings.seed,
+        "early_stop": early_stop,
+        "fixed": fixed_text,
+    });
+    let checkpoint = problem_tune::Checkpoint {
+        path: layout.checkpoint_json(label),
+        resume,
+    };
+    if resume {
+        let path = layout.run_json(label);
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            Error::config(
+                "tune --resume",
+                format!("{}: {e} (it belongs beside the checkpoint)", path.display()),
+            )
+        })?;
+        let saved: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
+            Error::config(
+                "tune --resume",
+                format!("{} cannot be read: {e}", path.display()),
+            )
+        })?;
+        if let Some(key) = ["problem", "pop", "seed", "early_stop", "fixed"]
+            .into_iter()
+            .find(|k| saved[*k] != identity[*k])
+        {
+            return Err(Error::config(
+                "tune --resume",
+                format!(
+                    "the interrupted run had another {key} ({} here, {} there); resume with the \
+                     same problem, system and settings",
+                    identity[key], saved[key]
+                ),
+            ));
+        }
+        if !checkpoint.path.is_file() {
+            return Err(Error::config(
+                "tune --resume",
+                format!("no checkpoint at {}", checkpoint.path.display()),
+            ));
+        }
+    } else {
+        std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+        master::output::write_json(&layout.run_json(label), &identity)?;
+    }
+    let (tuning, runs) = problem_tune::run(
+        &fitness,
+        &post,
+        settings,
+        Some(&checkpoint),
+        progress,
+        cancel,
+    )?;
     artifacts::problem_tune::write(
         &layout,
         &p.problem,
@@ -127,7 +187,6 @@ pub fn run(
         &tuning,
         &runs,
     )?;
-    let label = &settings.label;
     say!(
         "tune ({label}): {} feasible Pareto points of {} candidates ({} stopped early, {} failed)",
         tuning.pareto.len(),
@@ -144,7 +203,11 @@ pub fn run(
     say!("  wrote {}", layout.pareto_csv(label).display());
     say!("  wrote {}", layout.summary_json(label).display());
     if tuning.cancelled {
-        eprintln!("master: tuning ({label}) interrupted; its files hold the last generation");
+        eprintln!(
+            "master: tuning ({label}) interrupted; its files hold the last generation; continue it \
+             with the same command and --resume (checkpoint {})",
+            layout.checkpoint_json(label).display()
+        );
     }
     Ok(tuning)
 }

@@ -194,13 +194,25 @@ pub struct Tuning {
     pub failure_reasons: Vec<FailureReason>,
 }
 
+/// Where a tuning keeps its state after every generation, and whether it goes on from there.
+#[derive(Clone, Debug)]
+pub struct Checkpoint {
+    /// The checkpoint file (NSGA-II's state and this tuning's statistics).
+    pub path: std::path::PathBuf,
+    /// Go on from the checkpoint instead of starting afresh.
+    pub resume: bool,
+}
+
 /// Runs NSGA-II on `fitness`; `post` (the same system, no early stop) runs each Pareto point
-/// once more to the end for its constraints' values. Returns the tuning and the full runs of
-/// its best and compromise points, by name (`min_<objective>`, `compromise`).
+/// once more to the end for its constraints' values. With `checkpoint`, the state is kept
+/// after every generation, and a resumed tuning ends at the front of an uninterrupted one.
+/// Returns the tuning and the full runs of its best and compromise points, by name
+/// (`min_<objective>`, `compromise`).
 pub fn run(
     fitness: &Fitness<'_>,
     post: &Fitness<'_>,
     settings: &Settings,
+    checkpoint: Option<&Checkpoint>,
     progress: &dyn Progress,
     cancel: Arc<AtomicBool>,
 ) -> Result<(Tuning, Vec<(String, RunResult)>)> {
@@ -221,15 +233,51 @@ pub fn run(
         hv_reference: uppers,
         ..Default::default()
     };
+    // The statistics of the parts before this one, kept with the checkpoint.
+    let mut before = Statistics::default();
+    if let Some(c) = checkpoint.filter(|c| c.resume) {
+        let saved = optim::nsga2::Checkpoint::load(&c.path)
+            .map_err(|e| Error::config("tune --resume", e.to_string()))?;
+        if saved.state.generation > settings.generations {
+            return Err(Error::config(
+                "tune --resume",
+                format!(
+                    "the run has {} generations done, more than --gen {}: give --gen {} or more",
+                    saved.state.generation, settings.generations, saved.state.generation
+                ),
+            ));
+        }
+        if let Some(extra) = saved.extra {
+            before = serde_json::from_value(extra).map_err(|e| {
+                Error::config(c.path.display().to_string(), format!("statistics: {e}"))
+            })?;
+        }
+    }
+    let statistics_now = || Statistics {
+        early_stops: search.early_stops.load(Ordering::Relaxed),
+        failures: search.failures.load(Ordering::Relaxed),
+        steps: search.steps.load(Ordering::Relaxed),
+    };
     progress.start(
         (settings.pop * settings.generations) as u64,
         &settings.label,
     );
-    let result = optim::nsga2::Nsga2::new(&search, config)
+    let mut nsga = optim::nsga2::Nsga2::new(&search, config)
         .map_err(|e| Error::config("tune", e.to_string()))?
-        .with_cancel_flag(cancel)
-        .run()
-        .map_err(|e| Error::config("tune", e.to_string()))?;
+        .with_cancel_flag(cancel);
+    if let Some(c) = checkpoint {
+        nsga = nsga
+            .with_checkpoint(&c.path)
+            .with_checkpoint_extra(move || {
+                serde_json::to_value(before.plus(statistics_now())).unwrap_or_default()
+            });
+    }
+    let result = match checkpoint {
+        Some(c) if c.resume => nsga.resume(&c.path),
+        _ => nsga.run(),
+    }
+    .map_err(|e| Error::config("tune", e.to_string()))?;
+    drop(nsga);
     progress.finish();
     let cancelled = result.termination == optim::nsga2::Termination::Cancelled;
     if cancelled && result.state.generation == 0 {
@@ -264,11 +312,11 @@ pub fn run(
             constraints: m.map(|m| m.constraints).unwrap_or_default(),
         })
         .collect();
-    let statistics = Statistics {
+    let statistics = before.plus(Statistics {
         early_stops: search.early_stops.load(Ordering::Relaxed),
         failures: search.failures.load(Ordering::Relaxed),
         steps: search.steps.load(Ordering::Relaxed),
-    };
+    });
     let best: Vec<(String, Point)> = problem
         .objectives
         .iter()
