@@ -506,25 +506,27 @@ fn usable_section(
         y_label: "f2 = mean |tau| (N m)".into(),
         ..Default::default()
     };
-    if let Some(u) = unconstrained {
-        let (ok, not): (Vec<&ParetoPoint>, Vec<&ParetoPoint>) =
-            u.pareto.iter().partition(|p| p.usable());
-        front.series.push(Series::points(
-            format!("free: usable ({})", ok.len()),
-            ok.iter().map(|p| p.f1).collect(),
-            ok.iter().map(|p| p.f2).collect(),
-        ));
-        front.series.push(Series::points(
-            format!("free: |e| > 1 deg ({})", not.len()),
-            not.iter().map(|p| p.f1).collect(),
-            not.iter().map(|p| p.f2).collect(),
-        ));
-    }
+    // The constrained front first, so that the free front's points, drawn over it, stay in
+    // sight where the two coincide.
     front.series.push(Series::points(
         format!("1 deg constraint ({n})"),
         t.pareto.iter().map(|p| p.f[0]).collect(),
         t.pareto.iter().map(|p| p.f[1]).collect(),
     ));
+    if let Some(u) = unconstrained {
+        let (ok, not): (Vec<&ParetoPoint>, Vec<&ParetoPoint>) =
+            u.pareto.iter().partition(|p| p.usable());
+        front.series.push(Series::points(
+            format!("free: |e| > 1 deg ({})", not.len()),
+            not.iter().map(|p| p.f1).collect(),
+            not.iter().map(|p| p.f2).collect(),
+        ));
+        front.series.push(Series::points(
+            format!("free: usable ({})", ok.len()),
+            ok.iter().map(|p| p.f1).collect(),
+            ok.iter().map(|p| p.f2).collect(),
+        ));
+    }
     let file = format!("{label}_beside_unconstrained.svg");
     if n > 0 || unconstrained.is_some_and(|u| !u.pareto.is_empty()) {
         output::write_atomic(&common.path(&file), front.to_svg().as_bytes())?;
