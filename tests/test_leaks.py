@@ -3,8 +3,8 @@ times, as fmpy's simulate_fmu does once per run, and check that the process does
 
 A library that kept heap memory in a static (a cache, a logger, a function table) would lose it
 on every unload: 10,000 loads of a library that loses 166 bytes each grow the process by about
-2 MB. The bound is 1 MB over the whole loop, after a warm-up that lets Python's and the C
-library's allocators reach their steady state.
+2 MB. The bound is 1 MB over the whole loop, after a warm-up of 2,000 loads that lets Python's
+and the C library's allocators reach their steady state.
 """
 import os
 import pathlib
@@ -18,7 +18,9 @@ from conftest import fmu_path
 ALL_FMUS = ["it2flc_controller", "delta_robot", "delta_trajectory"]
 #: Growth of the resident set allowed over a whole loop.
 MAX_GROWTH_BYTES = 1 << 20
-WARM_UP = 200
+#: Loads (or runs) before the measurement: the first few thousand loads grow Python's and the C
+#: library's arenas by up to about 0.7 MB, once; after them the growth of a sound library is 0.
+WARM_UP = 2000
 
 
 def resident_bytes() -> int:
@@ -86,7 +88,7 @@ def test_a_thousand_simulate_fmu_runs_keep_the_process_size(unpacked):
         )
         assert len(result) == 11
 
-    for _ in range(WARM_UP):
+    for _ in range(WARM_UP // 10):
         run()
     assert not mapped(library)
     before = resident_bytes()
