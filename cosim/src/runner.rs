@@ -280,38 +280,31 @@ impl System {
         self.columns.iter().position(|c| c == name).map(|i| i + 1)
     }
 
-    /// Resolves `fmu.variable` to a parameter handle for [`Runner::run`].
-    pub fn parameter(&self, path: &str) -> Result<ParamHandle> {
+    /// Splits `fmu.variable` into the FMU's index and the variable's name (`what` names the
+    /// path in an error).
+    fn locate<'p>(&self, path: &'p str, what: &str) -> Result<(usize, &'p str)> {
         let (f, v) = path.split_once('.').ok_or_else(|| {
-            Error::config(
-                "parameter",
-                format!("\"{path}\" is not of the form fmu.variable"),
-            )
+            Error::config(what, format!("\"{path}\" is not of the form fmu.variable"))
         })?;
         let fi = self
             .config
             .fmu
             .iter()
             .position(|x| x.name == f)
-            .ok_or_else(|| Error::config("parameter", format!("no FMU named \"{f}\"")))?;
+            .ok_or_else(|| Error::config(what, format!("no FMU named \"{f}\"")))?;
+        Ok((fi, v))
+    }
+
+    /// Resolves `fmu.variable` to a parameter handle for [`Runner::run`].
+    pub fn parameter(&self, path: &str) -> Result<ParamHandle> {
+        let (fi, v) = self.locate(path, "parameter")?;
         resolve_parameter(&self.fmus, fi, v)
     }
 
     /// What the FMU of `fmu.variable` says of the variable: an error names the FMU or the
     /// variable that is missing.
     pub fn variable(&self, path: &str) -> Result<&VarInfo> {
-        let (f, v) = path.split_once('.').ok_or_else(|| {
-            Error::config(
-                "variable",
-                format!("\"{path}\" is not of the form fmu.variable"),
-            )
-        })?;
-        let fi = self
-            .config
-            .fmu
-            .iter()
-            .position(|x| x.name == f)
-            .ok_or_else(|| Error::config("variable", format!("no FMU named \"{f}\"")))?;
+        let (fi, v) = self.locate(path, "variable")?;
         self.fmus[fi].var(v)
     }
 }

@@ -474,12 +474,7 @@ impl Problem {
             system_text,
         ))
         .unwrap_or_default();
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        for b in text.bytes() {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-        format!("{h:016x}")
+        fingerprint_of(&text)
     }
 
     /// Number of constraints as the optimiser sees them: one per bound of an objective or a
@@ -590,11 +585,7 @@ impl Problem {
         let mut columns = vec!["time".to_string()];
         columns.extend(system.columns().iter().cloned());
         let column_of = |var: &str| -> Result<usize> {
-            let name = config
-                .record
-                .iter()
-                .find(|r| r.var == var)
-                .map(|r| r.column.clone().unwrap_or_else(|| r.var.clone()))
+            let name = recorded_column(config, var)
                 .ok_or_else(|| Error::config(&self.origin, format!("\"{var}\" is not recorded")))?;
             columns.iter().position(|c| *c == name).ok_or_else(|| {
                 Error::config(
@@ -637,6 +628,27 @@ impl Problem {
                 .collect::<Result<_>>()?,
         })
     }
+}
+
+/// The column name under which `config` records the variable `var` (`fmu.variable`), if it
+/// records it.
+pub fn recorded_column(config: &SystemConfig, var: &str) -> Option<String> {
+    config
+        .record
+        .iter()
+        .find(|r| r.var == var)
+        .map(|r| r.column.clone().unwrap_or_else(|| r.var.clone()))
+}
+
+/// 16 hex digits of FNV-1a 64 over `text`: a fingerprint that detects mistakes (another
+/// problem, another system), not a cryptographic hash.
+pub fn fingerprint_of(text: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
 }
 
 fn names(list: &[Criterion]) -> String {

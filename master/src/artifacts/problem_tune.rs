@@ -89,21 +89,12 @@ pub fn write(
 
     // The responses: time and every signal and variable reference the problem names.
     let recorded = problem.recorded_variables();
-    let column_of = |var: &str| {
-        config
-            .record
-            .iter()
-            .find(|r| r.var == var)
-            .map(|r| r.column.clone().unwrap_or_else(|| r.var.clone()))
-    };
-    let mut names = vec!["min_".to_string() + &problem.objectives[0].name];
-    names.extend(
-        problem
-            .objectives
-            .iter()
-            .skip(1)
-            .map(|o| format!("min_{}", o.name)),
-    );
+    let column_of = |var: &str| crate::problem::recorded_column(config, var);
+    let mut names: Vec<String> = problem
+        .objectives
+        .iter()
+        .map(|o| format!("min_{}", o.name))
+        .collect();
     names.push("compromise".into());
     for name in &names {
         let path = layout.response_csv(label, name);

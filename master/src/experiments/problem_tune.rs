@@ -236,22 +236,7 @@ pub fn run(
     // The statistics of the parts before this one, kept with the checkpoint.
     let mut before = Statistics::default();
     if let Some(c) = checkpoint.filter(|c| c.resume) {
-        let saved = optim::nsga2::Checkpoint::load(&c.path)
-            .map_err(|e| Error::config("tune --resume", e.to_string()))?;
-        if saved.state.generation > settings.generations {
-            return Err(Error::config(
-                "tune --resume",
-                format!(
-                    "the run has {} generations done, more than --gen {}: give --gen {} or more",
-                    saved.state.generation, settings.generations, saved.state.generation
-                ),
-            ));
-        }
-        if let Some(extra) = saved.extra {
-            before = serde_json::from_value(extra).map_err(|e| {
-                Error::config(c.path.display().to_string(), format!("statistics: {e}"))
-            })?;
-        }
+        before = super::tune::resumed_statistics(&c.path, settings.generations)?;
     }
     let statistics_now = || Statistics {
         early_stops: search.early_stops.load(Ordering::Relaxed),

@@ -8,7 +8,7 @@
 //! improve the computational efficiency") a run stops once its running ITAE passes 10; it is
 //! infeasible with the violation of its partial f1.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
@@ -63,12 +63,7 @@ pub fn problem_fingerprint(
         scenarios,
     ))
     .unwrap_or_default();
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
+    crate::problem::fingerprint_of(&text)
 }
 
 impl RunIdentity {
@@ -474,6 +469,37 @@ fn checkpoint_path(common: &Common, label: &str) -> PathBuf {
     common.path(&format!("{label}_checkpoint.json"))
 }
 
+/// The statistics of the parts of an interrupted tuning, from its checkpoint: refused when
+/// there is no checkpoint, or when it has more generations done than `generations` (`--gen`).
+pub fn resumed_statistics(checkpoint: &Path, generations: usize) -> Result<Statistics> {
+    if !checkpoint.is_file() {
+        return Err(Error::config(
+            "tune --resume",
+            format!("no checkpoint at {}", checkpoint.display()),
+        ));
+    }
+    let c = optim::nsga2::Checkpoint::load(checkpoint)
+        .map_err(|err| Error::config("tune --resume", err.to_string()))?;
+    if c.state.generation > generations {
+        return Err(Error::config(
+            "tune --resume",
+            format!(
+                "the run has {} generations done, more than --gen {generations}: give --gen {} or more",
+                c.state.generation, c.state.generation
+            ),
+        ));
+    }
+    match c.extra {
+        None => Ok(Statistics::default()),
+        Some(extra) => serde_json::from_value(extra).map_err(|err| {
+            Error::config(
+                checkpoint.display().to_string(),
+                format!("statistics: {err}"),
+            )
+        }),
+    }
+}
+
 /// The identity of a tuning on `e`'s system (the nominal one for a robust tuning).
 pub fn identity(
     e: &Evaluator,
@@ -581,31 +607,7 @@ fn run_with(
         if saved.scenarios != identity.scenarios {
             return Err(differs("scenarios (--scenarios, --aggregate)"));
         }
-        if !checkpoint.is_file() {
-            return Err(Error::config(
-                "tune --resume",
-                format!("no checkpoint at {}", checkpoint.display()),
-            ));
-        }
-        let c = optim::nsga2::Checkpoint::load(&checkpoint)
-            .map_err(|err| Error::config("tune --resume", err.to_string()))?;
-        if c.state.generation > cfg.generations {
-            return Err(Error::config(
-                "tune --resume",
-                format!(
-                    "the run has {} generations done, more than --gen {}: give --gen {} or more",
-                    c.state.generation, cfg.generations, c.state.generation
-                ),
-            ));
-        }
-        if let Some(extra) = c.extra {
-            before = serde_json::from_value(extra).map_err(|err| {
-                Error::config(
-                    checkpoint.display().to_string(),
-                    format!("statistics: {err}"),
-                )
-            })?;
-        }
+        before = resumed_statistics(&checkpoint, cfg.generations)?;
     }
     let mut nsga = optim::nsga2::Nsga2::new(&problem, config)
         .map_err(|err| Error::config("tune", err.to_string()))?
