@@ -113,13 +113,13 @@ pub fn tuning(system: Arc<System>, candidates: usize, alpha: f64, ku: f64) -> Re
         // Warm the per-thread runners first (instantiation is not part of the throughput).
         pool.install(|| {
             (0..threads * 2).into_par_iter().for_each(|_| {
-                let _ = e.evaluate(&h.fuzzy(alpha, ku, xs[0]));
+                let _ = e.evaluate(&h.fuzzy(Some(alpha), ku, xs[0]));
             })
         });
         let t = Instant::now();
         pool.install(|| {
             xs.par_iter().for_each(|x| {
-                let _ = e.evaluate(&h.fuzzy(alpha, ku, *x));
+                let _ = e.evaluate(&h.fuzzy(Some(alpha), ku, *x));
             })
         });
         Ok(t.elapsed().as_secs_f64())

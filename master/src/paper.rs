@@ -77,20 +77,28 @@ pub struct AlphaKuSources<'a> {
     /// Given on the command line.
     pub given: (Option<f64>, Option<f64>),
     /// Those of the interrupted run being resumed.
-    pub resumed: Option<(f64, f64)>,
+    pub resumed: Option<(Option<f64>, f64)>,
     /// Step 1's chosen alpha, and its Ku at any alpha it swept.
     pub sweep: Option<(f64, SweptKu<'a>)>,
+    /// The controller has no blurring degree (a `.fis` controller, docs/fis.md 9.5).
+    pub no_alpha: bool,
 }
 
 /// The one rule that gives step 2's alpha and Ku: alpha as given, else the resumed run's,
 /// else step 1's choice, else the paper's 0.5; Ku as given, else the resumed run's, else step
 /// 1's Ku at that alpha, else the paper's 44 if alpha is the paper's 0.5. `None` for Ku: no
-/// rule gives one.
-pub fn alpha_and_ku(s: &AlphaKuSources) -> (f64, Option<f64>) {
+/// rule gives one. A controller without a blurring degree has no alpha (a given one is left
+/// for the experiment to refuse), and its Ku is as given, else the resumed run's, else the
+/// paper's 44.
+pub fn alpha_and_ku(s: &AlphaKuSources) -> (Option<f64>, Option<f64>) {
+    if s.no_alpha {
+        let ku = s.given.1.or(s.resumed.map(|r| r.1)).unwrap_or(PAPER_KU);
+        return (s.given.0, Some(ku));
+    }
     let alpha = s
         .given
         .0
-        .or(s.resumed.map(|r| r.0))
+        .or(s.resumed.and_then(|r| r.0))
         .or(s.sweep.map(|w| w.0))
         .unwrap_or(PAPER_ALPHA);
     let ku = s
@@ -99,7 +107,7 @@ pub fn alpha_and_ku(s: &AlphaKuSources) -> (f64, Option<f64>) {
         .or(s.resumed.map(|r| r.1))
         .or(s.sweep.and_then(|w| (w.1)(alpha)))
         .or(paper_ku(alpha));
-    (alpha, ku)
+    (Some(alpha), ku)
 }
 
 /// The rows of the paper's Table 1 that its text gives (Kp, Kd, Ki, Ka, f1, f2): solutions

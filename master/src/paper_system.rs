@@ -5,6 +5,8 @@ use std::path::Path;
 
 use cosim::system::{Origin, SystemConfig};
 
+use crate::error::{Error, Result};
+
 /// The embedded default system (TOML); `master system` prints it.
 pub const PAPER_SYSTEM: &str = include_str!("paper_system.toml");
 
@@ -18,4 +20,29 @@ pub fn paper(fmu_dir: &Path) -> SystemConfig {
         },
     )
     .unwrap_or_else(|e| unreachable!("the embedded system is valid: {e}"))
+}
+
+/// Puts the FMU at `path` in the place of the system's FMU called `controller` (`--controller`:
+/// a `.fis` controller, say, in the paper's loop).
+pub fn replace_controller(config: &mut SystemConfig, path: &Path) -> Result<()> {
+    let name = crate::paper::CONTROLLER;
+    let origin = config.origin.label.clone();
+    let fmu = config
+        .fmu
+        .iter_mut()
+        .find(|f| f.name == name)
+        .ok_or_else(|| {
+            Error::config(
+                "--controller",
+                format!("the system ({origin}) has no FMU called \"{name}\" to replace"),
+            )
+        })?;
+    if !path.is_file() {
+        return Err(Error::Fmu {
+            path: path.to_path_buf(),
+            message: "no such FMU file (--controller)".into(),
+        });
+    }
+    fmu.path = std::path::absolute(path).map_err(|e| Error::io(path, e))?;
+    Ok(())
 }

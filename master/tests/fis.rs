@@ -160,3 +160,83 @@ fn a_fis_controller_fmu_drops_into_the_paper_loop_and_tunes() {
         assert!(err.contains(why), "{err}");
     }
 }
+
+#[test]
+fn the_paper_runs_on_a_fis_controller_with_step_1_at_its_own_sets() {
+    let fmus = common::fmu_dir();
+    let dir = common::scratch("fis-paper");
+    let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/fis");
+    let small = dir.join("small.fmu");
+    ok(&[
+        "fis",
+        "--fis",
+        examples.join("it2_pid_3x3.fis").to_str().unwrap(),
+        "--pid-type",
+        "--out",
+        small.to_str().unwrap(),
+    ]);
+    let out = dir.join("paper");
+    let said = ok(&[
+        "paper",
+        "--fmu-dir",
+        fmus.to_str().unwrap(),
+        "--controller",
+        small.to_str().unwrap(),
+        "--pop",
+        "8",
+        "--gen",
+        "2",
+        "--pid-swarm",
+        "4",
+        "--pid-iterations",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(said.contains("at the controller's own sets"), "{said}");
+    let json = |name: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join(name)).unwrap()).unwrap()
+    };
+    // Step 1 at the file's sets: Ku = Ku_crit / 2, and no sweep over alpha.
+    assert!(!out.join("sweep.json").exists());
+    let step1 = json("step1_own_sets.json");
+    let ku = step1["point"]["ku"].as_f64().unwrap();
+    let ku_crit = step1["point"]["ku_crit"].as_f64().unwrap();
+    assert_eq!(ku, ku_crit / 2.0);
+    assert!(step1["point"]["stable"].as_bool().unwrap());
+    // Step 2 on the .fis controller, at that Ku and at the paper's 44, with no alpha.
+    for (label, want) in [("it2", ku), ("it2_paper", 44.0)] {
+        let summary = json(&format!("{label}_summary.json"));
+        assert!(summary["config"]["alpha"].is_null(), "{label}");
+        assert_eq!(summary["config"]["ku"].as_f64().unwrap(), want, "{label}");
+    }
+    // The baselines are the paper's, on the project's controller.
+    let type1 = json("type1_summary.json");
+    assert_eq!(type1["config"]["alpha"].as_f64(), Some(0.0));
+    // In the robustness study the IT2 points run in the .fis FMU, the baselines in ours; the
+    // nominal run of min f1 is the tuning's run of that point.
+    let rob = json("robustness.json");
+    for c in rob["controllers"].as_array().unwrap() {
+        let name = c["name"].as_str().unwrap();
+        let fmu = c.get("fmu").and_then(|f| f.as_str());
+        if name.starts_with("IT2") {
+            assert!(fmu.is_some_and(|f| f.ends_with("small.fmu")), "{c}");
+        } else {
+            assert!(fmu.is_none(), "{c}");
+        }
+    }
+    let it2 = json("it2_summary.json");
+    let nominal = rob["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["controller"] == "IT2 min f1" && r["scenario"] == "nominal")
+        .unwrap();
+    assert_eq!(nominal["f1"], it2["min_f1"]["f1"]);
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("## Step 1: Ku at the controller's own sets"));
+    assert!(report.contains("small.fmu"));
+    assert!(report.contains("alpha = none (the .fis file's sets)"));
+    assert!(!report.contains("## Step 1: blurring degree"));
+}

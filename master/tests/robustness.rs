@@ -49,16 +49,18 @@ fn a_failed_scenario_is_marked_failed_not_scored() {
         Controller {
             name: robustness::IT2_MIN_F1.into(),
             gains: Gains::Fuzzy {
-                alpha: 0.5,
+                alpha: Some(0.5),
                 ku: 300.0,
                 x: [30.0, 0.3, 3.0, 2.0],
             },
+            fmu: None,
         },
         Controller {
             name: robustness::PSO_PID.into(),
             gains: Gains::Pid {
                 gains: [15000.0, 20000.0, 150.0],
             },
+            fmu: None,
         },
     ];
     let all = robustness::scenarios(&base);

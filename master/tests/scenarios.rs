@@ -158,6 +158,7 @@ fn a_robust_tune_writes_its_files_and_shows_in_the_report() {
         &master::artifacts::Layout::new(&dir),
         &master::artifacts::report::ReportInputs {
             sweep: None,
+            own_sets: None,
             it2: None,
             it2_paper: None,
             it2_usable: None,

@@ -54,7 +54,7 @@ fn ku_crit_is_bracketed_and_ku_is_half_of_it() {
                 assert_eq!(p.ku, k / 2.0, "alpha {}", p.alpha);
                 assert_eq!(p.margin, Some(2.0));
                 assert!(p.ku_on_bound.is_none());
-                let run = |ku: f64| e.evaluate(&h.fuzzy(p.alpha, ku, [1.0, 1.0, 0.0, 1.0]));
+                let run = |ku: f64| e.evaluate(&h.fuzzy(Some(p.alpha), ku, [1.0, 1.0, 0.0, 1.0]));
                 let below = run(0.99 * k);
                 assert!(
                     sweep::is_stable(&below, p.f2_ref, ratio),
@@ -95,10 +95,10 @@ fn ku_crit_is_bracketed_and_ku_is_half_of_it() {
     for p in &r.points {
         assert!(best.rmse_sum <= p.rmse_sum);
     }
-    let again = e.evaluate(&h.fuzzy(best.alpha, best.ku, [1.0, 1.0, 0.0, 1.0]));
+    let again = e.evaluate(&h.fuzzy(Some(best.alpha), best.ku, [1.0, 1.0, 0.0, 1.0]));
     assert!(sweep::is_stable(&again, best.f2_ref, ratio));
     assert_eq!(again.objectives.rmse_sum(), best.rmse_sum);
-    let twice = e.evaluate(&h.fuzzy(best.alpha, 2.0 * best.ku, [1.0, 1.0, 0.0, 1.0]));
+    let twice = e.evaluate(&h.fuzzy(Some(best.alpha), 2.0 * best.ku, [1.0, 1.0, 0.0, 1.0]));
     assert_eq!(twice.complete, best.complete_at_2ku);
 }
 

@@ -46,6 +46,11 @@ fn image(s: &mut String, layout: &Layout, file: &str, alt: &str) {
 pub struct ReportInputs<'a> {
     /// Step 1.
     pub sweep: Option<&'a SweepResult>,
+    /// Step 1 of a controller without a blurring degree, and its FMU (`paper --controller`).
+    pub own_sets: Option<(
+        &'a crate::experiments::sweep::OwnSetsResult,
+        &'a std::path::Path,
+    )>,
     /// Step 2 at step 1's alpha and Ku (label "it2").
     pub it2: Option<&'a TuneResult>,
     /// Step 2 at the paper's alpha 0.5, Ku 44 (label "it2_paper").
@@ -77,7 +82,7 @@ fn tune_section(s: &mut String, layout: &Layout, t: &TuneResult, heading: &str, 
         "## {heading}\n\nalpha = {}, Ku = {:.4}, population {}, generations {}, seed {}; {} closed loops \
          ({} stopped early at f1 > 10, {} failed){}. The feasible Pareto set has {n} points \
          (`{label}_pareto.csv`).\n",
-        t.config.alpha,
+        t.config.alpha_text(),
         t.config.ku,
         t.config.pop,
         t.config.generations,
@@ -265,23 +270,26 @@ pub fn write(layout: &Layout, r: &ReportInputs) -> Result<()> {
         s.push_str(&super::sweep::report_section(sw, ""));
         s.push('\n');
     }
-    if let Some(t) = r.it2 {
-        tune_section(
-            &mut s,
-            layout,
-            t,
+    if let Some((own, fmu)) = r.own_sets {
+        s.push_str(&super::sweep::own_sets_report_section(own, fmu));
+        s.push('\n');
+    }
+    let (ours, theirs) = if r.own_sets.is_some() {
+        (
+            "Step 2 at our step-1 Ku: NSGA-II over [Kp, Kd, Ki, Ka] (Tables 1-2, Fig. 13-15, 17)",
+            "Step 2 at the paper's Ku = 44 (its alpha does not apply; Tables 1-2)",
+        )
+    } else {
+        (
             "Step 2 at our step-1 alpha and Ku: NSGA-II over [Kp, Kd, Ki, Ka] (Tables 1-2, Fig. 13-15, 17)",
-            true,
-        );
+            "Step 2 at the paper's alpha = 0.5, Ku = 44 (Tables 1-2 on equal terms)",
+        )
+    };
+    if let Some(t) = r.it2 {
+        tune_section(&mut s, layout, t, ours, true);
     }
     if let Some(t) = r.it2_paper {
-        tune_section(
-            &mut s,
-            layout,
-            t,
-            "Step 2 at the paper's alpha = 0.5, Ku = 44 (Tables 1-2 on equal terms)",
-            true,
-        );
+        tune_section(&mut s, layout, t, theirs, true);
     }
     if let Some((problem, t, _)) = r.it2_usable {
         usable_section(&mut s, layout, problem, t, r.it2_paper)?;
@@ -291,7 +299,11 @@ pub fn write(layout: &Layout, r: &ReportInputs) -> Result<()> {
             &mut s,
             layout,
             t,
-            "Baseline: type-1 FLC (alpha = 0, Ku from step 1), same NSGA-II",
+            if r.own_sets.is_some() {
+                "Baseline: the project's type-1 FLC (alpha = 0, Ku by the step-1 rule at alpha = 0), same NSGA-II"
+            } else {
+                "Baseline: type-1 FLC (alpha = 0, Ku from step 1), same NSGA-II"
+            },
             false,
         );
     }
@@ -331,7 +343,14 @@ pub fn write(layout: &Layout, r: &ReportInputs) -> Result<()> {
     let mut beside: Vec<(String, f64, f64, Option<f64>)> = Vec::new();
     for (name, t) in [
         ("IT2", r.it2),
-        ("IT2 at the paper's alpha, Ku", r.it2_paper),
+        (
+            if r.own_sets.is_some() {
+                "IT2 at the paper's Ku"
+            } else {
+                "IT2 at the paper's alpha, Ku"
+            },
+            r.it2_paper,
+        ),
         ("type-1", r.type1),
     ] {
         let Some(t) = t else { continue };
@@ -531,6 +550,13 @@ fn usable_section(
 ) -> Result<()> {
     let label = &t.settings.label;
     let n = t.pareto.len();
+    // Where the unconstrained run says it, its alpha and Ku (a .fis controller has no alpha).
+    let at = unconstrained.map_or("alpha = 0.5, Ku = 44".to_string(), |u| {
+        match u.config.alpha {
+            Some(a) => format!("alpha = {a}, Ku = {}", u.config.ku),
+            None => format!("Ku = {} (no alpha: the .fis file's sets)", u.config.ku),
+        }
+    });
     let largest = t
         .pareto
         .iter()
@@ -539,7 +565,7 @@ fn usable_section(
     let _ = writeln!(
         s,
         "## Step 2 with the tracking constraint the paper lacks: max abs(q_ref_i - q_i) <= 1 deg on every joint\n\n\
-         The paper's problem at alpha = 0.5, Ku = 44 with one more constraint per joint \
+         The paper's problem at {at} with one more constraint per joint \
          (`master/problems/paper_usable.toml`, docs/problems.md): population {}, generations {}, seed {}; {} closed \
          loops ({} stopped early at f1 > 10, {} failed){}. Its feasible Pareto set has {n} points (`{label}_pareto.csv`){}.\n",
         t.settings.pop,
@@ -571,7 +597,7 @@ fn usable_section(
         );
     }
     let mut front = Figure::new(
-        "Pareto fronts at alpha = 0.5, Ku = 44, free and with max |e| <= 1 deg",
+        format!("Pareto fronts at {at}, free and with max |e| <= 1 deg"),
         Axis::linear("f1 = ITAE", "rad s^2"),
         Axis::linear("f2 = mean |tau|", "N m"),
     );
@@ -678,7 +704,7 @@ Each candidate ran every          scenario ({}); f1 and f2 are the {how} over th
         robust.pareto.len(),
         robust.usable,
         robust.evaluations,
-        robust.config.alpha,
+        robust.config.alpha_text(),
         robust.config.ku
     );
     let _ = writeln!(

@@ -8,7 +8,9 @@ use super::Layout;
 use super::figure::{self, Axis, Figure, Heatmap, Mark, Series};
 use super::style;
 use crate::error::{Error, Result};
-use crate::experiments::sweep::{GRID, KuRule, SweepFigure, SweepPoint, SweepResult};
+use crate::experiments::sweep::{
+    GRID, KuRule, OwnSetsResult, SweepFigure, SweepPoint, SweepResult,
+};
 use crate::output;
 use crate::paper::{PAPER_ALPHA, PAPER_KU};
 
@@ -18,6 +20,54 @@ pub fn write(layout: &Layout, result: &mut SweepResult) -> Result<()> {
     write_csv(layout, &result.points)?;
     result.figures = write_figures(layout, result)?;
     output::write_json(&layout.path("sweep.json"), &*result)
+}
+
+/// Writes `step1_own_sets.json`: step 1 of a controller without a blurring degree.
+pub fn write_own_sets(layout: &Layout, result: &OwnSetsResult) -> Result<()> {
+    output::write_json(&layout.path("step1_own_sets.json"), result)
+}
+
+/// The report's step-1 section for a controller without a blurring degree (the FMU `fmu`).
+pub fn own_sets_report_section(r: &OwnSetsResult, fmu: &std::path::Path) -> String {
+    let p = &r.point;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "## Step 1: Ku at the controller's own sets
+"
+    );
+    let _ = writeln!(
+        s,
+        "The fuzzy controller of this run is `{}`, a controller without a blurring degree (a .fis \
+         file's rule base in the PID-type structure, docs/fis.md 9.5): its input sets are those of \
+         its file, so there is no alpha to sweep. Step 1 applies the paper's Ku rule at those sets: \
+         Ku = Ku_crit / {}, Ku_crit the smallest Ku at which the loop (Ki = 0, Ka = Kp = Kd = 1) is \
+         not stable, by a {}-point log scan over [{}, {}] and bisection to {} %. Everything labelled \
+         IT2 below is this controller; the type-1 FLC and the PID are the paper's baselines on the \
+         project's controller (`step1_own_sets.json`).\n",
+        fmu.display(),
+        crate::experiments::sweep::GAIN_MARGIN,
+        r.config.scan_points,
+        r.config.scan_bounds.0,
+        r.config.scan_bounds.1,
+        100.0 * r.config.bisection_tolerance
+    );
+    let _ = writeln!(
+        s,
+        "| | Ku | Ku_crit | summed RMSE (rad) | f1 | f2 | closed loops |\n|---|---|---|---|---|---|---|"
+    );
+    let _ = writeln!(
+        s,
+        "| this controller | {:.1} | {} | {} | {} | {} | {} |\n",
+        p.ku,
+        p.ku_crit
+            .map_or("not found".to_string(), |k| format!("{k:.1}")),
+        num(p.rmse_sum, 5),
+        num(p.f1, 4),
+        num(p.f2, 4),
+        p.evaluations
+    );
+    s
 }
 
 /// sweep.csv: one row per alpha (flags as 0/1, a missing Ku_crit as NaN).

@@ -86,7 +86,8 @@ pub fn write(layout: &Layout, t: &Tuned) -> Result<()> {
     let mut front = Figure::new(
         format!(
             "Fig. 13: Pareto front ({label}, alpha = {}, Ku = {:.4})",
-            r.config.alpha, r.config.ku
+            r.config.alpha_text(),
+            r.config.ku
         ),
         Axis::linear("f1 = ITAE", "rad s^2"),
         Axis::linear("f2 = mean |tau|", "N m"),

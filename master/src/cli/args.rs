@@ -150,19 +150,29 @@ pub struct ProblemArgs {
 }
 
 impl ProblemArgs {
-    /// alpha and Ku of `evaluate` and `ask`: as given, else the paper's 0.5 and 44.
-    pub fn alpha_ku(&self) -> master::Result<(f64, f64)> {
+    /// alpha and Ku of `evaluate` and `ask` on the controller of `e`: as given, else the
+    /// paper's 0.5 and 44 (no alpha for a controller without one).
+    pub fn alpha_ku(
+        &self,
+        e: &master::experiments::Evaluator,
+    ) -> master::Result<(Option<f64>, f64)> {
         let p = self;
+        let handles = master::experiments::ControllerHandles::new(e)?;
         let (alpha, ku) = master::paper::alpha_and_ku(&master::paper::AlphaKuSources {
             given: (p.alpha, p.ku),
+            no_alpha: handles.alpha.is_none(),
             ..Default::default()
         });
+        handles.check_alpha(alpha)?;
         let ku = match ku {
             Some(k) => k,
             None => {
                 return Err(master::Error::config(
                     "--ku",
-                    format!("no Ku for alpha = {alpha}: give --ku"),
+                    format!(
+                        "no Ku for alpha = {}: give --ku",
+                        master::experiments::tune::alpha_text(alpha)
+                    ),
                 ));
             }
         };

@@ -140,7 +140,7 @@ fn asked(
 /// `master ask`.
 pub fn ask(e: &Evaluators, nsga: &NsgaTellArgs, p: &ProblemArgs, common: &Common) -> Result<bool> {
     use master::experiments::asktell::Identity;
-    let (alpha, ku) = p.alpha_ku()?;
+    let (alpha, ku) = p.alpha_ku(&e.0)?;
     let set = scenario_set(&p.robust)?;
     let cfg = TuneConfig {
         label: if set.is_some() {

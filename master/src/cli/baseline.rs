@@ -83,7 +83,7 @@ pub fn baseline(
     };
     let cfg = TuneConfig {
         label: master::paper::labels::TYPE1.into(),
-        alpha: 0.0,
+        alpha: Some(0.0),
         ku,
         pop: nsga.pop,
         generations: nsga.generations,

@@ -70,7 +70,7 @@ pub fn evaluate(
 ) -> Result<bool> {
     use master::experiments::batch;
     use master::experiments::tune::Fitness;
-    let (alpha, ku) = p.alpha_ku()?;
+    let (alpha, ku) = p.alpha_ku(&e.0)?;
     let set = scenario_set(&p.robust)?;
     let xs =
         master::artifacts::batch::read_candidates(candidates, &batch::Columns::paper().variables)?;

@@ -19,5 +19,5 @@ pub use super::baseline::baseline;
 pub use super::robustness::robustness_study;
 pub use super::session::*;
 pub use super::sweep::{saved_sweep, sweep};
-pub use super::tune::{print_tune, scenario_set, tune};
+pub use super::tune::{print_tune, scenario_set};
 pub use super::tune_problem;

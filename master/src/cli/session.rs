@@ -97,37 +97,13 @@ pub fn load_system(args: &SystemArgs) -> Result<SystemConfig> {
         }
     };
     if let Some(path) = &args.controller {
-        replace_controller(&mut config, path)?;
+        master::paper_system::replace_controller(&mut config, path)?;
     }
     config.apply(&args.overrides)?;
     if let Some(a) = args.algorithm {
         config.algorithm = a;
     }
     Ok(config)
-}
-
-/// Puts the FMU at `path` in the place of the system's FMU called `controller`.
-pub fn replace_controller(config: &mut SystemConfig, path: &Path) -> Result<()> {
-    let name = master::paper::CONTROLLER;
-    let origin = config.origin.label.clone();
-    let fmu = config
-        .fmu
-        .iter_mut()
-        .find(|f| f.name == name)
-        .ok_or_else(|| {
-            Error::config(
-                "--controller",
-                format!("the system ({origin}) has no FMU called \"{name}\" to replace"),
-            )
-        })?;
-    if !path.is_file() {
-        return Err(Error::Fmu {
-            path: path.to_path_buf(),
-            message: "no such FMU file (--controller)".into(),
-        });
-    }
-    fmu.path = std::path::absolute(path).map_err(|e| Error::io(path, e))?;
-    Ok(())
 }
 
 /// Sets the isolation policy of `--isolate`, `--in-process` and `--run-timeout`.
@@ -237,13 +213,20 @@ pub fn with_pool(
     master::logcapture::install();
     master::logcapture::set_echo(run.system.verbose);
     let config = load_system(&run.system)?;
-    let system = Arc::new(System::new(config)?);
+    let evaluators = Evaluators::new(config)?;
     set_isolation(&run.system)?;
-    let evaluators = Evaluators(
-        Evaluator::new(Arc::clone(&system), None)?,
-        Evaluator::new(system, Some(master::paper::LIMITS[0]))?,
-    );
     in_pool(run, |common| f(&evaluators, common))
+}
+
+impl Evaluators {
+    /// The two evaluators of a system.
+    pub fn new(config: SystemConfig) -> Result<Self> {
+        let system = Arc::new(System::new(config)?);
+        Ok(Evaluators(
+            Evaluator::new(Arc::clone(&system), None)?,
+            Evaluator::new(system, Some(master::paper::LIMITS[0]))?,
+        ))
+    }
 }
 
 /// Runs `f` in the thread pool of `--threads`, with Ctrl-C setting the cancel flag and the

@@ -93,17 +93,6 @@ pub fn print_tune(t: &TuneResult, common: &Common) -> Result<()> {
     Ok(())
 }
 
-pub fn tune(
-    e: &Evaluators,
-    nsga: &NsgaArgs,
-    alpha: Option<f64>,
-    ku: Option<f64>,
-    resume: bool,
-    common: &Common,
-) -> Result<TuneResult> {
-    tune_with(e, nsga, alpha, ku, resume, None, common)
-}
-
 /// The scenario set of `--scenarios`/`--aggregate`, if given.
 pub fn scenario_set(r: &RobustArgs) -> Result<Option<ScenarioSet>> {
     r.scenarios
@@ -138,14 +127,15 @@ pub fn tune_with(
         .flatten();
     let (alpha_given, ku_given) = (alpha.is_some(), ku.is_some());
     let handles = master::experiments::ControllerHandles::new(&e.0)?;
-    if alpha_given && handles.alpha.is_none() {
+    let no_alpha = handles.alpha.is_none();
+    if alpha_given && no_alpha {
         return Err(Error::config(
             "--alpha",
             "the controller FMU has no parameter alpha (a .fis controller, docs/fis.md 9.5): \
              its sets are those of its file; tune it without --alpha",
         ));
     }
-    let saved = if alpha.is_some() && ku.is_some() {
+    let saved = if (alpha.is_some() || no_alpha) && ku.is_some() {
         None
     } else {
         saved_sweep(common, &e.0)?
@@ -162,6 +152,7 @@ pub fn tune_with(
         sweep: saved
             .as_ref()
             .map(|s| (s.best_alpha, &ku_at as master::paper::SweptKu)),
+        no_alpha,
     });
     let ku = match ku {
         Some(k) => k,
@@ -169,7 +160,8 @@ pub fn tune_with(
             return Err(Error::config(
                 "tune",
                 format!(
-                    "no Ku for alpha = {alpha}: give --ku, or run `master sweep` into --out first"
+                    "no Ku for alpha = {}: give --ku, or run `master sweep` into --out first",
+                    master::experiments::tune::alpha_text(alpha)
                 ),
             ));
         }
@@ -177,7 +169,8 @@ pub fn tune_with(
     if previous.is_none() && saved.is_some() {
         let from = |given: bool| if given { "given" } else { "from sweep.json" };
         say!(
-            "tune: alpha {alpha} ({}), Ku {ku} ({}) in {}",
+            "tune: alpha {} ({}), Ku {ku} ({}) in {}",
+            master::experiments::tune::alpha_text(alpha),
             from(alpha_given),
             from(ku_given),
             common.out_dir.display()

@@ -69,7 +69,7 @@ pub fn load(path: &Path, args: &super::args::SystemArgs) -> Result<Prepared> {
     })?;
     if problem.system.is_some() {
         if let Some(path) = &args.controller {
-            super::session::replace_controller(&mut config, path)?;
+            master::paper_system::replace_controller(&mut config, path)?;
         }
         config.apply(&args.overrides)?;
         if let Some(a) = args.algorithm {

@@ -174,14 +174,39 @@ impl ControllerHandles {
         Ok(h)
     }
 
-    /// The fuzzy PID-type settings `alpha, Ku, [Kp, Kd, Ki, Ka]` (mode and alpha only where the
-    /// controller has them).
-    pub fn fuzzy(&self, alpha: f64, ku: f64, x: [f64; 4]) -> Vec<(ParamHandle, ParamValue)> {
+    /// Whether a blurring degree `alpha` fits this controller: one is required where the
+    /// controller has the parameter, and refused where it has none (a `.fis` controller's sets
+    /// are those of its file).
+    pub fn check_alpha(&self, alpha: Option<f64>) -> Result<()> {
+        match (self.alpha, alpha) {
+            (Some(_), Some(_)) | (None, None) => Ok(()),
+            (Some(_), None) => Err(Error::config(
+                "alpha",
+                "the controller has a blurring degree alpha, but none was given",
+            )),
+            (None, Some(a)) => Err(Error::config(
+                "alpha",
+                format!(
+                    "alpha = {a} was given, but the controller FMU has no parameter alpha (a \
+                     .fis controller, docs/fis.md 9.5): its sets are those of its file"
+                ),
+            )),
+        }
+    }
+
+    /// The fuzzy PID-type settings `alpha, Ku, [Kp, Kd, Ki, Ka]` (the mode where the controller
+    /// has one; alpha where given, which [`Self::check_alpha`] matches to the controller).
+    pub fn fuzzy(
+        &self,
+        alpha: Option<f64>,
+        ku: f64,
+        x: [f64; 4],
+    ) -> Vec<(ParamHandle, ParamValue)> {
         let mut out = Vec::with_capacity(7);
         if let Some(mode) = self.mode {
             out.push((mode, ParamValue::Integer(0)));
         }
-        if let Some(a) = self.alpha {
+        if let (Some(a), Some(alpha)) = (self.alpha, alpha) {
             out.push((a, ParamValue::Real(alpha)));
         }
         out.extend([

@@ -26,8 +26,8 @@ use cosim::system::{Algorithm, SystemConfig};
 pub enum Gains {
     /// The PID-type fuzzy controller (IT2 for alpha > 0, type-1 for alpha = 0).
     Fuzzy {
-        /// Blurring degree.
-        alpha: f64,
+        /// Blurring degree (`None`: the controller has none, a `.fis` controller).
+        alpha: Option<f64>,
         /// Output scaling factor.
         ku: f64,
         /// [Kp, Kd, Ki, Ka].
@@ -47,6 +47,10 @@ pub struct Controller {
     pub name: String,
     /// Its gains.
     pub gains: Gains,
+    /// The controller FMU it runs in, where not the system's own (a `.fis` controller beside
+    /// the paper's baselines, `master paper --controller`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fmu: Option<std::path::PathBuf>,
 }
 
 /// Names of the controllers, in the order of docs/model.md 3.7.
@@ -156,6 +160,7 @@ pub fn controllers(
             ku: t.config.ku,
             x: p.x(),
         },
+        fmu: None,
     };
     let mut out = Vec::new();
     if let Some(t) = it2 {
@@ -176,6 +181,7 @@ pub fn controllers(
         out.push(Controller {
             name: PSO_PID.into(),
             gains: Gains::Pid { gains: p.gains },
+            fmu: None,
         });
     }
     out
@@ -250,7 +256,10 @@ fn settings(
     g: &Gains,
 ) -> Result<Vec<(cosim::runner::ParamHandle, cosim::runner::ParamValue)>> {
     match g {
-        Gains::Fuzzy { alpha, ku, x } => Ok(h.fuzzy(*alpha, *ku, *x)),
+        Gains::Fuzzy { alpha, ku, x } => {
+            h.check_alpha(*alpha)?;
+            Ok(h.fuzzy(*alpha, *ku, *x))
+        }
         Gains::Pid { gains } => h.pid(*gains),
     }
 }
@@ -288,20 +297,39 @@ pub fn run(
         .find(|s| s.is_nominal())
         .map(|s| s.id.clone())
         .ok_or_else(|| Error::config("robustness", "the scenarios lack the nominal one"))?;
-    // One evaluator per scenario; a scenario whose system cannot be made (an unknown
-    // parameter, say) fails for every controller.
-    let evaluators: Vec<std::result::Result<(Evaluator, ControllerHandles), String>> = scenarios
+    // One evaluator per scenario and controller FMU; a scenario whose system cannot be made
+    // (an unknown parameter, say) fails for every controller.
+    let mut fmus: Vec<Option<&std::path::Path>> = Vec::new();
+    for c in controllers {
+        if !fmus.contains(&c.fmu.as_deref()) {
+            fmus.push(c.fmu.as_deref());
+        }
+    }
+    type Made = std::result::Result<(Evaluator, ControllerHandles), String>;
+    let evaluators: Vec<Vec<Made>> = scenarios
         .iter()
         .map(|s| {
-            let make = || -> Result<(Evaluator, ControllerHandles)> {
-                let system = Arc::new(System::new(s.system(base)?)?);
-                let e = Evaluator::new(system, None)?;
-                let h = ControllerHandles::new(&e)?;
-                Ok((e, h))
-            };
-            make().map_err(|e| e.to_string())
+            fmus.iter()
+                .map(|fmu| {
+                    let make = || -> Result<(Evaluator, ControllerHandles)> {
+                        let mut config = s.system(base)?;
+                        if let Some(path) = fmu {
+                            crate::paper_system::replace_controller(&mut config, path)?;
+                        }
+                        let e = Evaluator::new(Arc::new(System::new(config)?), None)?;
+                        let h = ControllerHandles::new(&e)?;
+                        Ok((e, h))
+                    };
+                    make().map_err(|e| e.to_string())
+                })
+                .collect()
         })
         .collect();
+    let fmu_of = |c: &Controller| {
+        fmus.iter()
+            .position(|f| *f == c.fmu.as_deref())
+            .unwrap_or_default()
+    };
     let jobs: Vec<(usize, usize)> = (0..scenarios.len())
         .flat_map(|s| (0..controllers.len()).map(move |c| (s, c)))
         .collect();
@@ -314,7 +342,7 @@ pub fn run(
                 return Err(Error::config("robustness", "cancelled (Ctrl-C)"));
             }
             let (s, c) = (&scenarios[si], &controllers[ci]);
-            let row = match &evaluators[si] {
+            let row = match &evaluators[si][fmu_of(c)] {
                 Err(why) => failed(&c.name, &s.id, why.clone()),
                 Ok((e, h)) => {
                     let o = e.evaluate(&settings(h, &c.gains)?);

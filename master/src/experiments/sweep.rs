@@ -88,11 +88,28 @@ fn inf_if_null3<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<[f64; 3]
     Ok(v.map(|x| x.unwrap_or(f64::INFINITY)))
 }
 
-/// One alpha of the sweep.
+/// One alpha of the sweep: the alpha and step 1's choice of Ku there (its fields are read
+/// through the point, `p.ku`; in JSON they follow alpha, in one object).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SweepPoint {
     /// Blurring degree.
     pub alpha: f64,
+    /// Ku and its runs at this alpha.
+    #[serde(flatten)]
+    pub choice: KuChoice,
+}
+
+impl std::ops::Deref for SweepPoint {
+    type Target = KuChoice;
+    fn deref(&self) -> &KuChoice {
+        &self.choice
+    }
+}
+
+/// Step 1's choice of Ku at one setting of the input sets (an alpha of the sweep, or the sets
+/// of a controller without a blurring degree), with Ku_crit and the runs at Ku and 2 Ku.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct KuChoice {
     /// The chosen Ku (Ku_crit / 2, or the free search's optimum).
     pub ku: f64,
     /// RMSE per joint at that Ku (rad).
@@ -105,7 +122,7 @@ pub struct SweepPoint {
     /// "upper" when no Ku_crit was found in the scan, "lower" when the scan's first Ku was
     /// already not stable.
     pub ku_on_bound: Option<String>,
-    /// Closed loops simulated for this alpha.
+    /// Closed loops simulated for this alpha (these sets).
     pub evaluations: usize,
     /// The smallest Ku found not stable (the bisection bracket's unstable end); `None` when
     /// the whole scan was stable.
@@ -209,12 +226,12 @@ pub fn is_stable(o: &Outcome, f2_ref: f64, ratio: f64) -> bool {
 struct Runs<'a> {
     e: &'a Evaluator,
     h: &'a ControllerHandles,
-    alpha: f64,
+    alpha: Option<f64>,
     seen: Vec<(f64, Outcome)>,
 }
 
 impl<'a> Runs<'a> {
-    fn new(e: &'a Evaluator, h: &'a ControllerHandles, alpha: f64) -> Self {
+    fn new(e: &'a Evaluator, h: &'a ControllerHandles, alpha: Option<f64>) -> Self {
         Runs {
             e,
             h,
@@ -358,14 +375,15 @@ fn search_ku(runs: &mut Runs, cfg: &SweepConfig) -> Result<(f64, Option<String>)
     Ok((r.x, on_bound))
 }
 
-/// One alpha: Ku_crit, the chosen Ku, and the runs at Ku and 2 Ku.
-fn sweep_alpha(
+/// One setting of the sets (an alpha, or none for a controller without one): Ku_crit, the
+/// chosen Ku, and the runs at Ku and 2 Ku.
+fn choose_ku(
     e: &Evaluator,
     h: &ControllerHandles,
-    alpha: f64,
+    alpha: Option<f64>,
     cfg: &SweepConfig,
     cancel: &AtomicBool,
-) -> Result<SweepPoint> {
+) -> Result<KuChoice> {
     if cancel.load(Ordering::Relaxed) {
         return Err(Error::config("sweep", "cancelled (Ctrl-C)"));
     }
@@ -388,8 +406,7 @@ fn sweep_alpha(
         [f64::INFINITY; 3]
     };
     let finite = |x: f64| if x.is_finite() { x } else { f64::INFINITY };
-    Ok(SweepPoint {
-        alpha,
+    Ok(KuChoice {
         ku,
         rmse,
         rmse_sum: rmse.iter().sum(),
@@ -481,7 +498,8 @@ pub fn run(e: &Evaluator, cfg: &SweepConfig, ctx: &Context) -> Result<SweepResul
     let points: Vec<Result<SweepPoint>> = alphas
         .par_iter()
         .map(|&alpha| {
-            let p = sweep_alpha(e, &h, alpha, cfg, &ctx.cancel);
+            let p = choose_ku(e, &h, Some(alpha), cfg, &ctx.cancel)
+                .map(|choice| SweepPoint { alpha, choice });
             ctx.progress.inc(1);
             p
         })
@@ -507,4 +525,51 @@ pub fn run(e: &Evaluator, cfg: &SweepConfig, ctx: &Context) -> Result<SweepResul
     };
     result.wall_seconds = start.elapsed().as_secs_f64();
     Ok(result)
+}
+
+/// Step 1 for a controller without a blurring degree (a `.fis` controller, docs/fis.md 9.5):
+/// the same rule at the sets of its file, one Ku instead of one per alpha.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct OwnSetsResult {
+    /// Settings (`alpha_step` unused).
+    pub config: SweepConfig,
+    /// Ku_crit, Ku and the runs at Ku and 2 Ku.
+    pub point: KuChoice,
+    /// Wall time (s).
+    pub wall_seconds: f64,
+    /// The system (TOML, with every `--set` and `--algorithm`).
+    pub system: String,
+}
+
+/// Runs step 1 at the sets of a controller without a blurring degree; an error for one that
+/// has it (sweep it with [`run`]) or when the run at the chosen Ku is not stable.
+pub fn run_own_sets(e: &Evaluator, cfg: &SweepConfig, ctx: &Context) -> Result<OwnSetsResult> {
+    let start = std::time::Instant::now();
+    check(cfg)?;
+    let h = ControllerHandles::new(e)?;
+    if h.alpha.is_some() {
+        return Err(Error::config(
+            "sweep",
+            "the controller has a blurring degree: step 1 sweeps it (`master sweep`)",
+        ));
+    }
+    ctx.progress.start(1, "step 1: Ku_crit at the file's sets");
+    let point = choose_ku(e, &h, None, cfg, &ctx.cancel);
+    ctx.progress.finish();
+    let point = point?;
+    if !(point.rmse_sum.is_finite() && (cfg.ku_rule == KuRule::Search || point.stable)) {
+        return Err(Error::config(
+            "sweep",
+            format!(
+                "the controller's run at its Ku {} is not stable and complete",
+                point.ku
+            ),
+        ));
+    }
+    Ok(OwnSetsResult {
+        config: cfg.clone(),
+        point,
+        wall_seconds: start.elapsed().as_secs_f64(),
+        system: e.system_text(),
+    })
 }

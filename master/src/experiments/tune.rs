@@ -27,8 +27,9 @@ pub use crate::paper::{GAIN_BOUNDS as BOUNDS, LIMITS, USABLE_MAX_ERROR};
 pub struct TuneConfig {
     /// File-name prefix ("it2", "type1").
     pub label: String,
-    /// Blurring degree.
-    pub alpha: f64,
+    /// Blurring degree; `None` (null in JSON) for a controller without one (a `.fis`
+    /// controller, docs/fis.md 9.5).
+    pub alpha: Option<f64>,
     /// Output scaling factor.
     pub ku: f64,
     /// Population (paper: 200).
@@ -43,20 +44,33 @@ pub struct TuneConfig {
     pub resume: bool,
 }
 
+impl TuneConfig {
+    /// alpha in words: its value, or that the controller has none.
+    pub fn alpha_text(&self) -> String {
+        alpha_text(self.alpha)
+    }
+}
+
+/// A blurring degree in words: its value, or that the controller has none (its sets are those
+/// of its `.fis` file).
+pub fn alpha_text(alpha: Option<f64>) -> String {
+    alpha.map_or_else(|| "none (the .fis file's sets)".into(), |a| a.to_string())
+}
+
 /// A short fingerprint of the problem candidates are scored on: alpha, Ku, the f1 early stop,
 /// the system (with every `--set`) and the scenarios. `master evaluate` writes it in every row
 /// of a results file and `master tell` compares it with its state's, so that results scored on
 /// another problem are never merged (16 hex digits of FNV-1a 64; it detects mistakes, it is not
 /// a cryptographic hash).
 pub fn problem_fingerprint(
-    alpha: f64,
+    alpha: Option<f64>,
     ku: f64,
     early_stop_f1: Option<f64>,
     system: &str,
     scenarios: Option<&ScenarioSet>,
 ) -> String {
     let text = serde_json::to_string(&(
-        alpha.to_bits(),
+        alpha.map(f64::to_bits),
         ku.to_bits(),
         early_stop_f1.map(f64::to_bits),
         system,
@@ -83,8 +97,8 @@ impl RunIdentity {
 /// checked on `--resume` so that a resumed run cannot silently continue another problem.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunIdentity {
-    /// Blurring degree.
-    pub alpha: f64,
+    /// Blurring degree (`None`: the controller has none).
+    pub alpha: Option<f64>,
     /// Output scaling factor.
     pub ku: f64,
     /// Population.
@@ -195,16 +209,18 @@ pub struct ResponseSummary {
 /// and ask/tell all score candidates with [`Fitness::score`].
 pub struct Fitness<'a> {
     cases: Vec<(&'a Evaluator, ControllerHandles, Option<String>)>,
-    alpha: f64,
+    alpha: Option<f64>,
     ku: f64,
     aggregate: Aggregate,
 }
 
 impl<'a> Fitness<'a> {
     /// The nominal fitness on `e` (which carries the early-stop setting).
-    pub fn nominal(e: &'a Evaluator, alpha: f64, ku: f64) -> Result<Self> {
+    pub fn nominal(e: &'a Evaluator, alpha: Option<f64>, ku: f64) -> Result<Self> {
+        let h = ControllerHandles::new(e)?;
+        h.check_alpha(alpha)?;
         Ok(Fitness {
-            cases: vec![(e, ControllerHandles::new(e)?, None)],
+            cases: vec![(e, h, None)],
             alpha,
             ku,
             aggregate: Aggregate::Mean,
@@ -216,13 +232,17 @@ impl<'a> Fitness<'a> {
     pub fn robust(
         evaluators: &'a [Evaluator],
         set: &ScenarioSet,
-        alpha: f64,
+        alpha: Option<f64>,
         ku: f64,
     ) -> Result<Self> {
         let cases = evaluators
             .iter()
             .zip(&set.scenarios)
-            .map(|(e, s)| Ok((e, ControllerHandles::new(e)?, Some(s.id.clone()))))
+            .map(|(e, s)| {
+                let h = ControllerHandles::new(e)?;
+                h.check_alpha(alpha)?;
+                Ok((e, h, Some(s.id.clone())))
+            })
             .collect::<Result<Vec<_>>>()?;
         if cases.is_empty() {
             return Err(Error::config("--scenarios", "no scenarios"));
@@ -494,7 +514,8 @@ pub fn run_robust(
 /// The first setting in which a resumed run differs from the interrupted one, in words.
 pub fn resume_differs(saved: &RunIdentity, now: &RunIdentity) -> Option<String> {
     if saved.alpha != now.alpha || saved.ku != now.ku {
-        return Some(format!("alpha/Ku ({}, {})", saved.alpha, saved.ku));
+        let alpha = saved.alpha.map_or("none".to_string(), |a| a.to_string());
+        return Some(format!("alpha/Ku ({alpha}, {})", saved.ku));
     }
     if saved.pop != now.pop || saved.seed != now.seed {
         return Some("population or seed".into());
