@@ -1079,6 +1079,17 @@ impl Bars {
                     ))
                 });
                 chart.draw_series(bars).map_err(draw_error)?;
+                // A line at each bar's value, so that a value at the baseline (a ratio of
+                // exactly 1) is seen, not a bar of no height.
+                let tops = v.iter().enumerate().filter_map(|(c, &v)| {
+                    let top = ok(v)?;
+                    let x = c as f64 + 0.1 + k as f64 * w;
+                    Some(PathElement::new(
+                        vec![(x + 0.05 * w, top), (x + 0.95 * w, top)],
+                        colour.stroke_width(3),
+                    ))
+                });
+                chart.draw_series(tops).map_err(draw_error)?;
             }
             Ok(Some(plot_area(&chart)))
         })?;
