@@ -14,7 +14,7 @@
 
 use fmi2_export::{Fmi2Model, ModelError, ModelInfo, ModelResult, VarSpec};
 use it2_fuzzy::controller::{
-    ControllerInputs, ControllerOutputs, ControllerParams, ControllerState, SampledController,
+    ControllerInputs, ControllerOutputs, ControllerParams, SampledController,
 };
 use serde::{Deserialize, Serialize};
 
@@ -47,13 +47,13 @@ impl Controller {
         &mut self,
         change: impl FnOnce(&mut ControllerParams),
     ) -> ModelResult {
-        let mut state: ControllerState = self.core.state().clone();
-        change(&mut state.params);
-        // Validation names the offending variable; nothing changes on error.
-        let core =
-            SampledController::try_from(state).map_err(|e| crate::params::param_error(&e))?;
-        self.core = core;
-        Ok(())
+        let mut params = *self.core.params();
+        change(&mut params);
+        // Validation names the offending variable; nothing changes on error. The fuzzy core
+        // is rebuilt only when its shape (alpha, centres, type reducer) changes.
+        self.core
+            .set_params(params)
+            .map_err(|e| crate::params::param_error(&e))
     }
 
     /// Output `i` (0..6: tau_1..3, U_1..3): the held value, or in Initialization Mode the

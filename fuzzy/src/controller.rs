@@ -415,6 +415,25 @@ impl SampledController {
         })
     }
 
+    /// Changes the parameters and keeps the state (integrals, step count, held outputs): the
+    /// controller that [`SampledController::try_from`] builds from the changed
+    /// [`ControllerState`], but the fuzzy core (with its consequent centroids, docs/model.md
+    /// 1.3) is rebuilt only when the blurring degree, the centres, the type reducer or the
+    /// t-norm change, so setting a gain costs no centroid. On error nothing changes.
+    pub fn set_params(&mut self, params: ControllerParams) -> Result<(), ParamError> {
+        params.validate()?;
+        let (old, new) = (self.flc.config(), params.flc_config());
+        let same_core = old.alpha.to_bits() == new.alpha.to_bits()
+            && old.centres.map(f64::to_bits) == new.centres.map(f64::to_bits)
+            && old.reducer == new.reducer
+            && old.tnorm == new.tnorm;
+        if !same_core {
+            self.flc = Self::new(params)?.flc;
+        }
+        self.state.params = params;
+        Ok(())
+    }
+
     /// The parameters.
     #[must_use]
     pub fn params(&self) -> &ControllerParams {

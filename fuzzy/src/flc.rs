@@ -21,7 +21,7 @@ use crate::centroid::{CentroidError, centroid};
 use crate::interval::Interval;
 use crate::reduce::{TypeReducer, reduce_ordered, sort_orders};
 use crate::rules::TNorm;
-use crate::sets::{DEFAULT_CENTRES, It2Set, SetError, paper_negative, paper_output_set, ramp};
+use crate::sets::{DEFAULT_CENTRES, It2Set, Mf, SetError, paper_negative, paper_output_set, ramp};
 
 /// Antecedent term of the paper's rule base.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -116,6 +116,135 @@ pub struct It2Flc {
     centroids: [Interval; 4],
     by_left: [u32; 4],
     by_right: [u32; 4],
+    switch_points: SwitchPoints,
+}
+
+/// What the unrolled four-rule type reducer needs, fixed at construction (docs/model.md 1.5):
+/// the ramps of the set N of the blurring degree and the consequent centroids in the order of
+/// each end point's switch-point search.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct SwitchPoints {
+    /// `(a, b)` of `N_upper(x) = ramp(x; a, b)` and of `N_lower(x) = ramp(x; a, b)`.
+    upper: (f64, f64),
+    lower: (f64, f64),
+    /// `yl_n` sorted ascending, and the rule of each.
+    left: [f64; 4],
+    left_rule: [usize; 4],
+    /// `-yr_n` with `yr_n` sorted descending (the right end point as the left one of the
+    /// mirrored problem `y -> -y`), and the rule of each.
+    right: [f64; 4],
+    right_rule: [usize; 4],
+}
+
+impl SwitchPoints {
+    fn new(
+        negative: &It2Set,
+        centroids: &[Interval; 4],
+        by_left: &[u32; 4],
+        by_right: &[u32; 4],
+    ) -> Self {
+        // `paper_negative` makes both bounds left shoulders, `ramp(x; a, b)`
+        let ends = |mf: &Mf| match *mf {
+            Mf::LeftShoulder { a, b } => (a, b),
+            _ => (f64::NAN, f64::NAN),
+        };
+        let mut sp = Self {
+            upper: ends(&negative.upper),
+            lower: ends(&negative.lower),
+            left: [0.0; 4],
+            left_rule: [0; 4],
+            right: [0.0; 4],
+            right_rule: [0; 4],
+        };
+        for i in 0..4 {
+            let l = by_left[i] as usize;
+            sp.left[i] = centroids[l].lo;
+            sp.left_rule[i] = l;
+            let r = by_right[3 - i] as usize;
+            sp.right[i] = -centroids[r].hi;
+            sp.right_rule[i] = r;
+        }
+        sp
+    }
+
+    /// `N(x) = [min(N_lower(x), N_upper(x)), N_upper(x)]` (docs/model.md 1.2), as
+    /// [`It2Set::membership`] of the set N computes it.
+    #[inline]
+    fn negative(&self, x: f64) -> Interval {
+        let u = ramp(x, self.upper.0, self.upper.1);
+        let l = ramp(x, self.lower.0, self.lower.1);
+        Interval::new(l.min(u), u)
+    }
+}
+
+/// KM's left end point (Eq. 13) of the four rules, unrolled: the centres `y` sorted
+/// ascending, the firing intervals `[fl, fu]` in that order. It is
+/// [`crate::reduce`]'s `km_left` step for step (start from the midpoints of the firing
+/// intervals, move the switch point L until it stays, keep the least value seen), so the
+/// result has its bits; only the index indirection and the repeated weighted sums are gone:
+/// the sums of a switch point run in rule order from 0 as there, sharing the prefix of upper
+/// firings, computed once per call.
+#[inline]
+fn km_left4(y: &[f64; 4], fl: &[f64; 4], fu: &[f64; 4]) -> f64 {
+    // start: the midpoints of the firing intervals
+    let mut num = 0.0;
+    let mut den = 0.0;
+    for i in 0..4 {
+        let w = 0.5 * (fl[i] + fu[i]);
+        num += w * y[i];
+        den += w;
+    }
+    // prefix sums of the upper firings: switch point L continues prefix L with lower firings
+    let mut pn = [0.0; 4];
+    let mut pd = [0.0; 4];
+    let (mut n, mut d) = (0.0, 0.0);
+    for i in 0..4 {
+        pn[i] = n;
+        pd[i] = d;
+        n += fu[i] * y[i];
+        d += fu[i];
+    }
+    let sums = |k: usize| {
+        if k == 4 {
+            return (n, d);
+        }
+        let (mut n, mut d) = (pn[k], pd[k]);
+        for i in k..4 {
+            n += fl[i] * y[i];
+            d += fl[i];
+        }
+        (n, d)
+    };
+    // number of sorted centres <= v, moved from k, at least 1
+    let switch = |mut k: usize, v: f64| {
+        while k < 4 && y[k] <= v {
+            k += 1;
+        }
+        while k > 0 && y[k - 1] > v {
+            k -= 1;
+        }
+        k.max(1)
+    };
+    let mut v = num / den;
+    let mut best = v;
+    let mut k = switch(0, v);
+    for _ in 0..=5 {
+        let (num, den) = sums(k);
+        if !(den > 0.0) {
+            return best;
+        }
+        let v_new = num / den;
+        if v_new < best {
+            best = v_new;
+        }
+        let k_new = switch(k, v_new);
+        if k_new == k || !(v_new < v) {
+            return best;
+        }
+        v = v_new;
+        k = k_new;
+    }
+    best
 }
 
 impl It2Flc {
@@ -137,12 +266,14 @@ impl It2Flc {
         let mut by_left = [0u32; 4];
         let mut by_right = [0u32; 4];
         sort_orders(&centroids, &mut by_left, &mut by_right);
+        let switch_points = SwitchPoints::new(&negative, &centroids, &by_left, &by_right);
         Ok(Self {
             config,
             negative,
             centroids,
             by_left,
             by_right,
+            switch_points,
         })
     }
 
@@ -191,9 +322,50 @@ impl It2Flc {
     ///
     /// For inputs in `[-1, 1]` the upper firing sum is at least 1/2 (every point has upper
     /// grade >= 1/2 in N or P), so the reduction is always defined. A NaN input gives NaN.
+    /// The Karnik-Mendel reducer runs unrolled for the four rules (docs/model.md 1.5), bit for
+    /// bit the general KM of [`crate::reduce`] (checked against
+    /// [`It2Flc::type_reduced_iterative`] in the tests).
     #[inline]
     #[must_use]
     pub fn type_reduced(&self, e: f64, ed: f64) -> Interval {
+        if self.config.reducer != TypeReducer::KarnikMendel {
+            return self.type_reduced_iterative(e, ed);
+        }
+        let sp = &self.switch_points;
+        let x = e.clamp(-1.0, 1.0);
+        let v = ed.clamp(-1.0, 1.0);
+        let (ne, pe) = (sp.negative(x), sp.negative(-x));
+        let (nd, pd) = (sp.negative(v), sp.negative(-v));
+        let t = self.config.tnorm;
+        // R1..R4 (docs/model.md 1.4), Eq. 11
+        let f = [
+            t.firing2(ne, nd),
+            t.firing2(pe, nd),
+            t.firing2(ne, pd),
+            t.firing2(pe, pd),
+        ];
+        let gather = |rules: &[usize; 4]| {
+            let mut fl = [0.0; 4];
+            let mut fu = [0.0; 4];
+            for (i, &r) in rules.iter().enumerate() {
+                fl[i] = f[r].lo;
+                fu[i] = f[r].hi;
+            }
+            (fl, fu)
+        };
+        let (fl, fu) = gather(&sp.left_rule);
+        let yl = km_left4(&sp.left, &fl, &fu);
+        let (fl, fu) = gather(&sp.right_rule);
+        let yr = -km_left4(&sp.right, &fl, &fu);
+        Interval::new(yl, yr)
+    }
+
+    /// [`It2Flc::type_reduced`] by the iterative type reducer of the configuration (the
+    /// straightforward form through the general reducers, kept as the reference of the unrolled
+    /// one).
+    #[inline]
+    #[must_use]
+    pub fn type_reduced_iterative(&self, e: f64, ed: f64) -> Interval {
         let f = self.firing(e, ed);
         reduce_ordered(
             self.config.reducer,
