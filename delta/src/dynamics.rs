@@ -257,12 +257,29 @@ impl Dynamics {
         qd: &Vector3<f64>,
         tau: &Vector3<f64>,
     ) -> Result<Vector3<f64>, DynamicsError> {
+        self.forward_dynamics_in(&c, qd, tau)
+    }
+
+    /// [`Dynamics::forward_dynamics_at`] by reference: the same operations in the same order
+    /// (so the same bits), without copying the configuration into [`DynamicTerms`].
+    #[inline]
+    pub fn forward_dynamics_in(
+        &self,
+        c: &Configuration,
+        qd: &Vector3<f64>,
+        tau: &Vector3<f64>,
+    ) -> Result<Vector3<f64>, DynamicsError> {
         if !tau.iter().all(|v| v.is_finite()) {
             return Err(DynamicsError::NonFinite { what: "tau" });
         }
+        if !qd.iter().all(|v| v.is_finite()) {
+            return Err(DynamicsError::NonFinite { what: "qd" });
+        }
+        let a = self.mass_matrix(c);
+        // `DynamicTerms::bias`: Tcc qd + Tg + friction
+        let bias = self.coriolis_centripetal(c, qd) + self.gravity(c) + self.friction(qd);
         let q = c.q;
-        let t = self.terms_at(c, qd)?;
-        let qdd = solve_spd(&t.a, &(tau - t.bias()))
+        let qdd = solve_spd(&a, &(tau - bias))
             .ok_or(DynamicsError::SingularInertia { q: [q.x, q.y, q.z] })?;
         if !qdd.iter().all(|v| v.is_finite()) {
             return Err(DynamicsError::NonFinite { what: "qdd" });

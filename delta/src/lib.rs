@@ -54,8 +54,8 @@ pub use kinematics::{
 };
 pub use params::{ParamError, RobotParams, UnknownParam};
 pub use plant::{
-    DEFAULT_H_MAX, DEFAULT_Q0, H_MAX_FLOOR, MAX_SUB_STEPS, Plant, PlantError, PlantState,
-    check_h_max, sub_steps,
+    CheckedConfiguration, DEFAULT_H_MAX, DEFAULT_Q0, H_MAX_FLOOR, MAX_SUB_STEPS, Plant, PlantError,
+    PlantState, check_h_max, sub_steps,
 };
 pub use stops::EndStops;
 pub use trajectory::{JointReference, PaperTrajectory, PlatformReference};

@@ -16,7 +16,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::dynamics::{Dynamics, DynamicsError};
-use crate::kinematics::{Geometry, Kinematics, KinematicsError};
+use crate::kinematics::{Configuration, Geometry, Kinematics, KinematicsError};
 use crate::params::{ParamError, RobotParams};
 use crate::stops::EndStops;
 
@@ -219,6 +219,10 @@ pub struct Plant {
     pub state: PlantState,
     /// Internal RK4 step bound (s), the FMU parameter `h_max`.
     pub h_max: f64,
+    /// The configuration of `state` found when the last step checked its end state (not
+    /// serialized; ignored by `==`).
+    #[serde(skip)]
+    pub checked: CheckedConfiguration,
 }
 
 impl Default for Plant {
@@ -229,7 +233,37 @@ impl Default for Plant {
             stops: EndStops::default(),
             state: PlantState::default(),
             h_max: DEFAULT_H_MAX,
+            checked: CheckedConfiguration::default(),
         }
+    }
+}
+
+/// The forward kinematics of the state at the end of the last step, which that step computes
+/// to check the state (docs/model.md 2.5) and which the next step's first RK4 stage and the
+/// platform position need again: kept so that nothing is computed twice. It is used only
+/// while the state and the geometry are bit for bit those it was computed for, so assigning
+/// [`Plant::state`] or [`Plant::params`] needs no care. Equal to any other (`==` ignores it).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CheckedConfiguration(Option<(Geometry, Configuration)>);
+
+impl PartialEq for CheckedConfiguration {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl CheckedConfiguration {
+    /// The configuration, if it is that of `q` with `geometry`.
+    #[inline]
+    fn get(&self, geometry: &Geometry, q: &[f64; 3]) -> Option<&Configuration> {
+        let (g, c) = self.0.as_ref()?;
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        let same_geometry = same(g.r_base, geometry.r_base)
+            && same(g.r_platform, geometry.r_platform)
+            && same(g.l_arm, geometry.l_arm)
+            && same(g.l_rod, geometry.l_rod);
+        let same_q = same(c.q.x, q[0]) && same(c.q.y, q[1]) && same(c.q.z, q[2]);
+        (same_geometry && same_q).then_some(c)
     }
 }
 
@@ -282,6 +316,7 @@ impl Plant {
             stops,
             state,
             h_max,
+            checked: CheckedConfiguration::default(),
         };
         plant.check_state(&plant.state).map_err(|e| match e {
             PlantError::Kinematics { q, source } => PlantError::NoAssembly {
@@ -352,8 +387,78 @@ impl Plant {
         if n == 0 {
             return Ok(());
         }
-        self.state = self.integrate(&self.state, h / n as f64, n, |_, _| tau)?;
+        let (state, end) = self.integrate_held(h / n as f64, n, tau)?;
+        self.state = state;
+        self.checked = CheckedConfiguration(Some((self.params.geometry, end)));
         Ok(())
+    }
+
+    /// [`Plant::integrate`] from the current state with the torque `tau` held, for
+    /// [`Plant::do_step`]: the same operations in the same order (so the same bits), but the
+    /// first stage starts from the configuration the last step checked, when it is the
+    /// current state's, and the end state's configuration, computed by the check, is
+    /// returned with it.
+    fn integrate_held(
+        &self,
+        dt: f64,
+        n: u64,
+        tau: Vector3<f64>,
+    ) -> Result<(PlantState, Configuration), PlantError> {
+        let dynamics = self.dynamics();
+        let kinematics = &dynamics.kinematics;
+        let stops = self.stops;
+        let f = |c: &Configuration, qd: &Vector3<f64>| {
+            let tau = tau + stops.torque(&c.q, qd);
+            dynamics
+                .forward_dynamics_in(c, qd, &tau)
+                .map_err(|e| dyn_err(&c.q, e))
+        };
+        let configuration = |q: &Vector3<f64>| {
+            kinematics
+                .configuration(q)
+                .map_err(|e| dyn_err(q, DynamicsError::Kinematics(e)))
+        };
+        let half = 0.5 * dt;
+        let sixth = dt / 6.0;
+        let mut q = Vector3::from(self.state.q);
+        let mut qd = Vector3::from(self.state.qd);
+        let mut start = self
+            .checked
+            .get(&self.params.geometry, &self.state.q)
+            .copied();
+        for _ in 0..n {
+            let c1 = match start.take() {
+                Some(c) => c,
+                None => configuration(&q)?,
+            };
+            let a1 = f(&c1, &qd)?;
+            let q2 = q + qd * half;
+            let v2 = qd + a1 * half;
+            let a2 = f(&configuration(&q2)?, &v2)?;
+            let q3 = q + v2 * half;
+            let v3 = qd + a2 * half;
+            let a3 = f(&configuration(&q3)?, &v3)?;
+            let q4 = q + v3 * dt;
+            let v4 = qd + a3 * dt;
+            let a4 = f(&configuration(&q4)?, &v4)?;
+            q += (qd + (v2 + v3) * 2.0 + v4) * sixth;
+            qd += (a1 + (a2 + a3) * 2.0 + a4) * sixth;
+        }
+        let new = PlantState {
+            q: [q.x, q.y, q.z],
+            qd: [qd.x, qd.y, qd.z],
+        };
+        // `check_state`, keeping the configuration it computes
+        if !new.q.iter().all(|v| v.is_finite()) {
+            return Err(PlantError::NonFinite { what: "q" });
+        }
+        if !new.qd.iter().all(|v| v.is_finite()) {
+            return Err(PlantError::NonFinite { what: "qd" });
+        }
+        let end = kinematics
+            .configuration(&q)
+            .map_err(|source| PlantError::Kinematics { q: new.q, source })?;
+        Ok((new, end))
     }
 
     /// Integrates `n` classical RK4 steps of `dt` from `state` with a torque law
@@ -405,6 +510,9 @@ impl Plant {
 
     /// Platform centre `(x, y, z)` (m) by forward kinematics of the current state.
     pub fn platform_position(&self) -> Result<[f64; 3], PlantError> {
+        if let Some(c) = self.checked.get(&self.params.geometry, &self.state.q) {
+            return Ok([c.x.x, c.x.y, c.x.z]);
+        }
         let q = Vector3::from(self.state.q);
         Kinematics::new(&self.params.geometry)
             .forward(&q)
