@@ -463,6 +463,19 @@ impl Kinematics {
         self.assemble(*q, &sc, x)
     }
 
+    /// [`Kinematics::configuration`] written into `out` (the same bits, without moving the
+    /// configuration through a `Result`); on error `out` holds no configuration.
+    #[inline]
+    pub fn configuration_into(
+        &self,
+        q: &Vector3<f64>,
+        out: &mut Configuration,
+    ) -> Result<(), KinematicsError> {
+        let sc = sin_cos3(q);
+        let x = self.trilaterate(q, &sc)?;
+        self.assemble_into(*q, &sc, x, out)
+    }
+
     /// Builds and checks the configuration of a consistent pair `(q, x)`.
     fn assemble(
         &self,
@@ -470,6 +483,20 @@ impl Kinematics {
         sc: &[(f64, f64); 3],
         x: Vector3<f64>,
     ) -> Result<Configuration, KinematicsError> {
+        let mut c = Configuration::zeroed();
+        self.assemble_into(q, sc, x, &mut c)?;
+        Ok(c)
+    }
+
+    /// [`Kinematics::assemble`] into `out`.
+    #[inline]
+    fn assemble_into(
+        &self,
+        q: Vector3<f64>,
+        sc: &[(f64, f64); 3],
+        x: Vector3<f64>,
+        out: &mut Configuration,
+    ) -> Result<(), KinematicsError> {
         let (la, lb) = (self.geometry.l_arm, self.geometry.l_rod);
         let mut rods = [Vector3::zeros(); 3];
         let mut tangents = [Vector3::zeros(); 3];
@@ -513,7 +540,7 @@ impl Kinematics {
             m_inv.column(1) * d[1],
             m_inv.column(2) * d[2],
         ]);
-        Ok(Configuration {
+        *out = Configuration {
             q,
             x,
             rods,
@@ -525,7 +552,8 @@ impl Kinematics {
             m_inv,
             jacobian,
             det_unit_rods: det_unit,
-        })
+        };
+        Ok(())
     }
 
     /// Jacobian `J(q)`, `Xdot = J qd`.
@@ -544,6 +572,24 @@ impl Kinematics {
 }
 
 impl Configuration {
+    /// All zeros (a placeholder to be written by [`Kinematics::configuration_into`]).
+    #[must_use]
+    pub fn zeroed() -> Self {
+        Self {
+            q: Vector3::zeros(),
+            x: Vector3::zeros(),
+            rods: [Vector3::zeros(); 3],
+            tangents: [Vector3::zeros(); 3],
+            arms: [Vector3::zeros(); 3],
+            sin_q: Vector3::zeros(),
+            cos_q: Vector3::zeros(),
+            d: Vector3::zeros(),
+            m_inv: Matrix3::zeros(),
+            jacobian: Matrix3::zeros(),
+            det_unit_rods: 0.0,
+        }
+    }
+
     /// Platform velocity `Xdot = J qd`.
     #[inline]
     pub fn platform_velocity(&self, qd: &Vector3<f64>) -> Vector3<f64> {

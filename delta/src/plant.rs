@@ -243,8 +243,22 @@ impl Default for Plant {
 /// platform position need again: kept so that nothing is computed twice. It is used only
 /// while the state and the geometry are bit for bit those it was computed for, so assigning
 /// [`Plant::state`] or [`Plant::params`] needs no care. Equal to any other (`==` ignores it).
-#[derive(Debug, Clone, Copy, Default)]
-pub struct CheckedConfiguration(Option<(Geometry, Configuration)>);
+#[derive(Debug, Clone, Copy)]
+pub struct CheckedConfiguration {
+    valid: bool,
+    geometry: Geometry,
+    configuration: Configuration,
+}
+
+impl Default for CheckedConfiguration {
+    fn default() -> Self {
+        Self {
+            valid: false,
+            geometry: Geometry::default(),
+            configuration: Configuration::zeroed(),
+        }
+    }
+}
 
 impl PartialEq for CheckedConfiguration {
     fn eq(&self, _: &Self) -> bool {
@@ -253,17 +267,19 @@ impl PartialEq for CheckedConfiguration {
 }
 
 impl CheckedConfiguration {
-    /// The configuration, if it is that of `q` with `geometry`.
+    /// Whether the configuration is that of `q` with `geometry`.
     #[inline]
-    fn get(&self, geometry: &Geometry, q: &[f64; 3]) -> Option<&Configuration> {
-        let (g, c) = self.0.as_ref()?;
+    fn is_for(&self, geometry: &Geometry, q: &[f64; 3]) -> bool {
         let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
-        let same_geometry = same(g.r_base, geometry.r_base)
+        let (g, c) = (&self.geometry, &self.configuration);
+        self.valid
+            && same(g.r_base, geometry.r_base)
             && same(g.r_platform, geometry.r_platform)
             && same(g.l_arm, geometry.l_arm)
-            && same(g.l_rod, geometry.l_rod);
-        let same_q = same(c.q.x, q[0]) && same(c.q.y, q[1]) && same(c.q.z, q[2]);
-        (same_geometry && same_q).then_some(c)
+            && same(g.l_rod, geometry.l_rod)
+            && same(c.q.x, q[0])
+            && same(c.q.y, q[1])
+            && same(c.q.z, q[2])
     }
 }
 
@@ -387,78 +403,30 @@ impl Plant {
         if n == 0 {
             return Ok(());
         }
-        let (state, end) = self.integrate_held(h / n as f64, n, tau)?;
-        self.state = state;
-        self.checked = CheckedConfiguration(Some((self.params.geometry, end)));
+        let Plant {
+            params,
+            stops,
+            state,
+            checked,
+            ..
+        } = self;
+        let dynamics = Dynamics::new(params);
+        let start = checked.is_for(&params.geometry, &state.q);
+        // the buffer holds the start configuration (when valid) and receives the end's
+        checked.valid = false;
+        *state = integrate_held(
+            &dynamics,
+            stops,
+            state,
+            h / n as f64,
+            n,
+            tau,
+            start,
+            &mut checked.configuration,
+        )?;
+        checked.geometry = params.geometry;
+        checked.valid = true;
         Ok(())
-    }
-
-    /// [`Plant::integrate`] from the current state with the torque `tau` held, for
-    /// [`Plant::do_step`]: the same operations in the same order (so the same bits), but the
-    /// first stage starts from the configuration the last step checked, when it is the
-    /// current state's, and the end state's configuration, computed by the check, is
-    /// returned with it.
-    fn integrate_held(
-        &self,
-        dt: f64,
-        n: u64,
-        tau: Vector3<f64>,
-    ) -> Result<(PlantState, Configuration), PlantError> {
-        let dynamics = self.dynamics();
-        let kinematics = &dynamics.kinematics;
-        let stops = self.stops;
-        let f = |c: &Configuration, qd: &Vector3<f64>| {
-            let tau = tau + stops.torque(&c.q, qd);
-            dynamics
-                .forward_dynamics_in(c, qd, &tau)
-                .map_err(|e| dyn_err(&c.q, e))
-        };
-        let configuration = |q: &Vector3<f64>| {
-            kinematics
-                .configuration(q)
-                .map_err(|e| dyn_err(q, DynamicsError::Kinematics(e)))
-        };
-        let half = 0.5 * dt;
-        let sixth = dt / 6.0;
-        let mut q = Vector3::from(self.state.q);
-        let mut qd = Vector3::from(self.state.qd);
-        let mut start = self
-            .checked
-            .get(&self.params.geometry, &self.state.q)
-            .copied();
-        for _ in 0..n {
-            let c1 = match start.take() {
-                Some(c) => c,
-                None => configuration(&q)?,
-            };
-            let a1 = f(&c1, &qd)?;
-            let q2 = q + qd * half;
-            let v2 = qd + a1 * half;
-            let a2 = f(&configuration(&q2)?, &v2)?;
-            let q3 = q + v2 * half;
-            let v3 = qd + a2 * half;
-            let a3 = f(&configuration(&q3)?, &v3)?;
-            let q4 = q + v3 * dt;
-            let v4 = qd + a3 * dt;
-            let a4 = f(&configuration(&q4)?, &v4)?;
-            q += (qd + (v2 + v3) * 2.0 + v4) * sixth;
-            qd += (a1 + (a2 + a3) * 2.0 + a4) * sixth;
-        }
-        let new = PlantState {
-            q: [q.x, q.y, q.z],
-            qd: [qd.x, qd.y, qd.z],
-        };
-        // `check_state`, keeping the configuration it computes
-        if !new.q.iter().all(|v| v.is_finite()) {
-            return Err(PlantError::NonFinite { what: "q" });
-        }
-        if !new.qd.iter().all(|v| v.is_finite()) {
-            return Err(PlantError::NonFinite { what: "qd" });
-        }
-        let end = kinematics
-            .configuration(&q)
-            .map_err(|source| PlantError::Kinematics { q: new.q, source })?;
-        Ok((new, end))
     }
 
     /// Integrates `n` classical RK4 steps of `dt` from `state` with a torque law
@@ -510,8 +478,9 @@ impl Plant {
 
     /// Platform centre `(x, y, z)` (m) by forward kinematics of the current state.
     pub fn platform_position(&self) -> Result<[f64; 3], PlantError> {
-        if let Some(c) = self.checked.get(&self.params.geometry, &self.state.q) {
-            return Ok([c.x.x, c.x.y, c.x.z]);
+        if self.checked.is_for(&self.params.geometry, &self.state.q) {
+            let x = &self.checked.configuration.x;
+            return Ok([x.x, x.y, x.z]);
         }
         let q = Vector3::from(self.state.q);
         Kinematics::new(&self.params.geometry)
@@ -531,4 +500,75 @@ impl Plant {
             .energy(&q, &Vector3::from(self.state.qd))
             .map_err(|e| dyn_err(&q, e))
     }
+}
+
+/// [`Plant::integrate`] with the torque `tau` held, for [`Plant::do_step`]: the same operations
+/// in the same order (so the same bits), with the configurations written in place. `buffer`
+/// holds the configuration of `state` when `start` is true (the first stage uses it), and
+/// receives the configuration of the end state, computed by its check.
+#[allow(clippy::too_many_arguments)]
+fn integrate_held(
+    dynamics: &Dynamics,
+    stops: &EndStops,
+    state: &PlantState,
+    dt: f64,
+    n: u64,
+    tau: Vector3<f64>,
+    start: bool,
+    buffer: &mut Configuration,
+) -> Result<PlantState, PlantError> {
+    let kinematics = &dynamics.kinematics;
+    let f = |c: &Configuration, qd: &Vector3<f64>| {
+        let tau = tau + stops.torque(&c.q, qd);
+        dynamics
+            .forward_dynamics_in(c, qd, &tau)
+            .map_err(|e| dyn_err(&c.q, e))
+    };
+    let configuration = |q: &Vector3<f64>, out: &mut Configuration| {
+        kinematics
+            .configuration_into(q, out)
+            .map_err(|e| dyn_err(q, DynamicsError::Kinematics(e)))
+    };
+    let half = 0.5 * dt;
+    let sixth = dt / 6.0;
+    let mut q = Vector3::from(state.q);
+    let mut qd = Vector3::from(state.qd);
+    let mut stage = Configuration::zeroed();
+    let mut have_start = start;
+    for _ in 0..n {
+        if !have_start {
+            configuration(&q, buffer)?;
+        }
+        have_start = false;
+        let a1 = f(buffer, &qd)?;
+        let q2 = q + qd * half;
+        let v2 = qd + a1 * half;
+        configuration(&q2, &mut stage)?;
+        let a2 = f(&stage, &v2)?;
+        let q3 = q + v2 * half;
+        let v3 = qd + a2 * half;
+        configuration(&q3, &mut stage)?;
+        let a3 = f(&stage, &v3)?;
+        let q4 = q + v3 * dt;
+        let v4 = qd + a3 * dt;
+        configuration(&q4, &mut stage)?;
+        let a4 = f(&stage, &v4)?;
+        q += (qd + (v2 + v3) * 2.0 + v4) * sixth;
+        qd += (a1 + (a2 + a3) * 2.0 + a4) * sixth;
+    }
+    let new = PlantState {
+        q: [q.x, q.y, q.z],
+        qd: [qd.x, qd.y, qd.z],
+    };
+    // `Plant::check_state`, keeping the configuration it computes
+    if !new.q.iter().all(|v| v.is_finite()) {
+        return Err(PlantError::NonFinite { what: "q" });
+    }
+    if !new.qd.iter().all(|v| v.is_finite()) {
+        return Err(PlantError::NonFinite { what: "qd" });
+    }
+    kinematics
+        .configuration_into(&q, buffer)
+        .map_err(|source| PlantError::Kinematics { q: new.q, source })?;
+    Ok(new)
 }

@@ -182,54 +182,51 @@ impl SwitchPoints {
 /// [`crate::reduce`]'s `km_left` step for step (start from the midpoints of the firing
 /// intervals, move the switch point L until it stays, keep the least value seen), so the
 /// result has its bits; only the index indirection and the repeated weighted sums are gone:
-/// the sums of a switch point run in rule order from 0 as there, sharing the prefix of upper
-/// firings, computed once per call.
+/// the sums of the four switch points run in rule order from 0 as there, sharing the prefix
+/// of upper firings, all computed once per call. With the centres sorted, KM's switch count
+/// (moving L while the next centre is below the value) is the number of centres <= the
+/// value.
 #[inline]
 fn km_left4(y: &[f64; 4], fl: &[f64; 4], fu: &[f64; 4]) -> f64 {
     // start: the midpoints of the firing intervals
-    let mut num = 0.0;
-    let mut den = 0.0;
-    for i in 0..4 {
-        let w = 0.5 * (fl[i] + fu[i]);
-        num += w * y[i];
-        den += w;
-    }
-    // prefix sums of the upper firings: switch point L continues prefix L with lower firings
-    let mut pn = [0.0; 4];
-    let mut pd = [0.0; 4];
-    let (mut n, mut d) = (0.0, 0.0);
-    for i in 0..4 {
-        pn[i] = n;
-        pd[i] = d;
-        n += fu[i] * y[i];
-        d += fu[i];
-    }
-    let sums = |k: usize| {
-        if k == 4 {
-            return (n, d);
+    let w = [
+        0.5 * (fl[0] + fu[0]),
+        0.5 * (fl[1] + fu[1]),
+        0.5 * (fl[2] + fu[2]),
+        0.5 * (fl[3] + fu[3]),
+    ];
+    let num = 0.0 + w[0] * y[0] + w[1] * y[1] + w[2] * y[2] + w[3] * y[3];
+    let den = 0.0 + w[0] + w[1] + w[2] + w[3];
+    // the weighted sums of switch points L = 1..4 (rules below L at upper firing), each in
+    // rule order from 0, sharing the prefix of upper firings
+    let (u0, u1, u2) = (fu[0] * y[0], fu[1] * y[1], fu[2] * y[2]);
+    let (l1, l2, l3) = (fl[1] * y[1], fl[2] * y[2], fl[3] * y[3]);
+    let (n1, d1) = (0.0 + u0, 0.0 + fu[0]);
+    let (n2, d2) = (n1 + u1, d1 + fu[1]);
+    let (n3, d3) = (n2 + u2, d2 + fu[2]);
+    let sums = [
+        (0.0, 0.0),
+        (n1 + l1 + l2 + l3, d1 + fl[1] + fl[2] + fl[3]),
+        (n2 + l2 + l3, d2 + fl[2] + fl[3]),
+        (n3 + l3, d3 + fl[3]),
+        (n3 + fu[3] * y[3], d3 + fu[3]),
+    ];
+    // KM's switch count: the number of sorted centres <= v, at least 1; a NaN v keeps k
+    let switch = |k: usize, v: f64| {
+        if v.is_nan() {
+            return k.max(1);
         }
-        let (mut n, mut d) = (pn[k], pd[k]);
-        for i in k..4 {
-            n += fl[i] * y[i];
-            d += fl[i];
-        }
-        (n, d)
-    };
-    // number of sorted centres <= v, moved from k, at least 1
-    let switch = |mut k: usize, v: f64| {
-        while k < 4 && y[k] <= v {
-            k += 1;
-        }
-        while k > 0 && y[k - 1] > v {
-            k -= 1;
-        }
-        k.max(1)
+        let count = usize::from(y[0] <= v)
+            + usize::from(y[1] <= v)
+            + usize::from(y[2] <= v)
+            + usize::from(y[3] <= v);
+        count.max(1)
     };
     let mut v = num / den;
     let mut best = v;
     let mut k = switch(0, v);
     for _ in 0..=5 {
-        let (num, den) = sums(k);
+        let (num, den) = sums[k];
         if !(den > 0.0) {
             return best;
         }
