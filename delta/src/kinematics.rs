@@ -498,29 +498,28 @@ impl Kinematics {
         out: &mut Configuration,
     ) -> Result<(), KinematicsError> {
         let (la, lb) = (self.geometry.l_arm, self.geometry.l_rod);
-        let mut rods = [Vector3::zeros(); 3];
-        let mut tangents = [Vector3::zeros(); 3];
-        let mut arms = [Vector3::zeros(); 3];
-        let mut d = Vector3::zeros();
+        // written in place: on error `out` holds no configuration
         for i in 0..3 {
             let (s, c) = sc[i];
             let arm = from_chain(i, &Vector3::new(la * c, 0.0, -la * s));
             let elbow = from_chain(i, &Vector3::new(self.geometry.r_base, 0.0, 0.0)) + arm;
             let joint = x + from_chain(i, &Vector3::new(self.geometry.r_platform, 0.0, 0.0));
-            rods[i] = joint - elbow;
-            tangents[i] = from_chain(i, &Vector3::new(-la * s, 0.0, -la * c));
-            arms[i] = arm;
-            d[i] = rods[i].dot(&tangents[i]);
+            let rod = joint - elbow;
+            let tangent = from_chain(i, &Vector3::new(-la * s, 0.0, -la * c));
+            out.d[i] = rod.dot(&tangent);
+            out.rods[i] = rod;
+            out.tangents[i] = tangent;
+            out.arms[i] = arm;
         }
         // M^-1 by the cross-product (adjugate) formula: columns b x c, c x a, a x b over det.
-        let (a, b, c) = (&rods[0], &rods[1], &rods[2]);
+        let (a, b, c) = (&out.rods[0], &out.rods[1], &out.rods[2]);
         let bc = b.cross(c);
         let det = a.dot(&bc);
         let det_unit = det / (lb * lb * lb);
         if !(det_unit.abs() >= PARALLEL_SINGULARITY_THRESHOLD) {
             return Err(KinematicsError::ParallelSingularity { det: det_unit });
         }
-        for (i, di) in d.iter().enumerate() {
+        for (i, di) in out.d.iter().enumerate() {
             let measure = di.abs() / (la * lb);
             if !(measure >= SERIAL_SINGULARITY_THRESHOLD) {
                 return Err(KinematicsError::SerialSingularity { joint: i, measure });
@@ -535,24 +534,18 @@ impl Kinematics {
             }
         }
         let m_inv = Matrix3::from_columns(&[bc, c.cross(a), a.cross(b)]) * (1.0 / det);
-        let jacobian = Matrix3::from_columns(&[
+        let d = out.d;
+        out.jacobian = Matrix3::from_columns(&[
             m_inv.column(0) * d[0],
             m_inv.column(1) * d[1],
             m_inv.column(2) * d[2],
         ]);
-        *out = Configuration {
-            q,
-            x,
-            rods,
-            tangents,
-            arms,
-            sin_q: Vector3::new(sc[0].0, sc[1].0, sc[2].0),
-            cos_q: Vector3::new(sc[0].1, sc[1].1, sc[2].1),
-            d,
-            m_inv,
-            jacobian,
-            det_unit_rods: det_unit,
-        };
+        out.m_inv = m_inv;
+        out.q = q;
+        out.x = x;
+        out.sin_q = Vector3::new(sc[0].0, sc[1].0, sc[2].0);
+        out.cos_q = Vector3::new(sc[0].1, sc[1].1, sc[2].1);
+        out.det_unit_rods = det_unit;
         Ok(())
     }
 

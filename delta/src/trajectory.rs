@@ -133,6 +133,21 @@ impl PaperTrajectory {
         Ok((JointReference { q: c.q, qd, qdd }, c))
     }
 
+    /// What the closed loop reads of the reference at `t` (docs/model.md 3.1, 4.3): the
+    /// desired platform centre `X`, `q_ref = IK(X)` and `qd_ref = J^-1 Xdot`, bit for bit those
+    /// of [`PaperTrajectory::position`] and [`PaperTrajectory::joint_reference`], from one
+    /// evaluation of the path and without `qdd_ref` (which only the inverse-dynamics check
+    /// needs).
+    pub fn loop_reference(
+        &self,
+        kinematics: &Kinematics,
+        t: f64,
+    ) -> Result<[Vector3<f64>; 3], KinematicsError> {
+        let p = self.platform_reference(t);
+        let c = kinematics.inverse_configuration(&p.x)?;
+        Ok([p.x, c.q, c.joint_velocity(&p.xd)])
+    }
+
     /// The sample times `t_k = k h`, `k = 0..=n` with `n = round(tf / h)` (docs/model.md 3.1:
     /// 4001 samples for the default `tf` and `h = 1 ms`).
     pub fn sample_times(&self, h: f64) -> impl Iterator<Item = f64> + use<> {

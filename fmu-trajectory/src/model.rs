@@ -86,18 +86,18 @@ fn err(e: impl std::fmt::Display) -> ModelError {
 /// desired platform position.
 pub fn reference(params: &RobotParams, t: f64) -> Result<Sample, String> {
     let trajectory = PaperTrajectory::default();
-    let x = trajectory.position(t);
     let g = &params.geometry;
-    let r = trajectory
-        .joint_reference(&Kinematics::new(g), t)
+    let [x, q, qd] = trajectory
+        .loop_reference(&Kinematics::new(g), t)
         .map_err(|e| {
+            let x = trajectory.position(t);
             format!(
                 "no joint reference at t = {t} s: the path point X = ({:?}, {:?}, {:?}) m cannot \
                  be reached with R_base = {:?}, r_platform = {:?}, l_arm = {:?}, l_rod = {:?} m ({e})",
                 x.x, x.y, x.z, g.r_base, g.r_platform, g.l_arm, g.l_rod
             )
         })?;
-    let s = [r.q.x, r.q.y, r.q.z, r.qd.x, r.qd.y, r.qd.z, x.x, x.y, x.z];
+    let s = [q.x, q.y, q.z, qd.x, qd.y, qd.z, x.x, x.y, x.z];
     if s.iter().all(|v| v.is_finite()) {
         Ok(s)
     } else {
