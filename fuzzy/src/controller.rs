@@ -385,8 +385,14 @@ impl Default for SampledController {
 impl SampledController {
     /// Validate the parameters and build the controller with `I_0 = 0`.
     pub fn new(params: ControllerParams) -> Result<Self, ParamError> {
+        Self::build(params, None)
+    }
+
+    /// [`SampledController::new`], reusing the consequent centroids of `previous`'s core where
+    /// the centres are the same ([`It2Flc::reusing`]).
+    fn build(params: ControllerParams, previous: Option<&It2Flc>) -> Result<Self, ParamError> {
         params.validate()?;
-        let flc = It2Flc::new(params.flc_config()).map_err(|e| match e {
+        let flc = It2Flc::reusing(params.flc_config(), previous).map_err(|e| match e {
             FlcError::Alpha(a) => ParamError {
                 param: Param::Alpha,
                 value: a,
@@ -419,7 +425,8 @@ impl SampledController {
     /// controller that [`SampledController::try_from`] builds from the changed
     /// [`ControllerState`], but the fuzzy core (with its consequent centroids, docs/model.md
     /// 1.3) is rebuilt only when the blurring degree, the centres, the type reducer or the
-    /// t-norm change, so setting a gain costs no centroid. On error nothing changes.
+    /// t-norm change, and then computes only the centroids of changed centres: setting a
+    /// gain or alpha costs no centroid. On error nothing changes.
     pub fn set_params(&mut self, params: ControllerParams) -> Result<(), ParamError> {
         params.validate()?;
         let (old, new) = (self.flc.config(), params.flc_config());
@@ -428,7 +435,7 @@ impl SampledController {
             && old.reducer == new.reducer
             && old.tnorm == new.tnorm;
         if !same_core {
-            self.flc = Self::new(params)?.flc;
+            self.flc = Self::build(params, Some(&self.flc))?.flc;
         }
         self.state.params = params;
         Ok(())

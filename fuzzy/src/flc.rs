@@ -248,6 +248,13 @@ impl It2Flc {
     /// Build the core: antecedent sets from `alpha`, consequent centroid intervals by the KM
     /// centroid of each output set (computed once).
     pub fn new(config: FlcConfig) -> Result<Self, FlcError> {
+        Self::reusing(config, None)
+    }
+
+    /// [`It2Flc::new`], taking the consequent centroids of `previous` where its centres are
+    /// bit for bit those of `config` (the centroid depends on the centre alone, docs/model.md
+    /// 1.3), so a new blurring degree, reducer or t-norm costs no centroid.
+    pub fn reusing(config: FlcConfig, previous: Option<&It2Flc>) -> Result<Self, FlcError> {
         let negative = paper_negative(config.alpha).map_err(|e| match e {
             SetError::BlurringDegree(a) => FlcError::Alpha(a),
             _ => FlcError::Alpha(config.alpha),
@@ -257,8 +264,14 @@ impl It2Flc {
             if !c.is_finite() {
                 return Err(FlcError::Centre { index, value: c });
             }
-            *y = centroid(&paper_output_set(c))
-                .map_err(|error| FlcError::Centroid { index, error })?;
+            let known = previous.and_then(|p| {
+                (p.config.centres[index].to_bits() == c.to_bits()).then_some(p.centroids[index])
+            });
+            *y = match known {
+                Some(y) => y,
+                None => centroid(&paper_output_set(c))
+                    .map_err(|error| FlcError::Centroid { index, error })?,
+            };
         }
         let mut by_left = [0u32; 4];
         let mut by_right = [0u32; 4];

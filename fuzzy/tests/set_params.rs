@@ -55,3 +55,25 @@ fn set_params_refuses_and_keeps_everything() {
     assert!(a.set_params(p).is_err());
     assert_eq!(a, before);
 }
+
+#[test]
+fn reusing_centroids_is_building_anew() {
+    use it2_fuzzy::{FlcConfig, It2Flc, TypeReducer};
+    let old = It2Flc::new(FlcConfig::default()).unwrap();
+    for config in [
+        FlcConfig {
+            alpha: 0.55,
+            ..FlcConfig::default()
+        },
+        FlcConfig {
+            centres: [-1.0, -0.3, 1.0 / 3.0, 1.0],
+            reducer: TypeReducer::EnhancedKarnikMendel,
+            ..FlcConfig::default()
+        },
+    ] {
+        assert_eq!(
+            It2Flc::reusing(config, Some(&old)).unwrap(),
+            It2Flc::new(config).unwrap()
+        );
+    }
+}
