@@ -1,5 +1,6 @@
 //! Runs the paper's closed loop N times, through the FMUs (`fmi`) or by direct library calls
-//! (`direct`), for instruction counts under callgrind:
+//! (`direct`), or the trajectory's samples alone (`trajectory`), for instruction counts under
+//! callgrind:
 //! `valgrind --tool=callgrind target/release/examples/loop_count fmi 3 target/fmu`.
 
 use std::sync::Arc;
@@ -33,7 +34,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 }
             }
         }
-        other => return Err(format!("{other}: fmi or direct").into()),
+        // The trajectory FMU's work per sample, N times the 4001 samples: `trajectory` as it
+        // computes it (`loop_reference`), `trajectory-joint` by `position` and
+        // `joint_reference` (as it did before).
+        "trajectory" | "trajectory-joint" => {
+            let kin = delta::Kinematics::default();
+            let traj = delta::PaperTrajectory::default();
+            let mut sum = 0.0;
+            for _ in 0..n {
+                for t in traj.sample_times(1e-3) {
+                    if which == "trajectory" {
+                        let [x, q, qd] = traj.loop_reference(&kin, t)?;
+                        sum += x.x + q.x + qd.x;
+                    } else {
+                        let x = traj.position(t);
+                        let r = traj.joint_reference(&kin, t)?;
+                        sum += x.x + r.q.x + r.qd.x;
+                    }
+                }
+            }
+            println!("{sum}");
+        }
+        other => return Err(format!("{other}: fmi, direct or trajectory").into()),
     }
     Ok(())
 }
