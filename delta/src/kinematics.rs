@@ -499,8 +499,7 @@ impl Kinematics {
     ) -> Result<(), KinematicsError> {
         let (la, lb) = (self.geometry.l_arm, self.geometry.l_rod);
         // written in place: on error `out` holds no configuration
-        for i in 0..3 {
-            let (s, c) = sc[i];
+        for (i, &(s, c)) in sc.iter().enumerate() {
             let arm = from_chain(i, &Vector3::new(la * c, 0.0, -la * s));
             let elbow = from_chain(i, &Vector3::new(self.geometry.r_base, 0.0, 0.0)) + arm;
             let joint = x + from_chain(i, &Vector3::new(self.geometry.r_platform, 0.0, 0.0));
