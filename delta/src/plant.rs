@@ -16,7 +16,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::dynamics::{Dynamics, DynamicsError};
-use crate::kinematics::{Geometry, Kinematics, KinematicsError};
+use crate::kinematics::{Configuration, Geometry, Kinematics, KinematicsError};
 use crate::params::{ParamError, RobotParams};
 use crate::stops::EndStops;
 
@@ -219,6 +219,10 @@ pub struct Plant {
     pub state: PlantState,
     /// Internal RK4 step bound (s), the FMU parameter `h_max`.
     pub h_max: f64,
+    /// The configuration of `state` found when the last step checked its end state (not
+    /// serialized; ignored by `==`).
+    #[serde(skip)]
+    pub checked: CheckedConfiguration,
 }
 
 impl Default for Plant {
@@ -229,7 +233,53 @@ impl Default for Plant {
             stops: EndStops::default(),
             state: PlantState::default(),
             h_max: DEFAULT_H_MAX,
+            checked: CheckedConfiguration::default(),
         }
+    }
+}
+
+/// The forward kinematics of the state at the end of the last step, which that step computes
+/// to check the state (docs/model.md 2.5) and which the next step's first RK4 stage and the
+/// platform position need again: kept so that nothing is computed twice. It is used only
+/// while the state and the geometry are bit for bit those it was computed for, so assigning
+/// [`Plant::state`] or [`Plant::params`] needs no care. Equal to any other (`==` ignores it).
+#[derive(Debug, Clone, Copy)]
+pub struct CheckedConfiguration {
+    valid: bool,
+    geometry: Geometry,
+    configuration: Configuration,
+}
+
+impl Default for CheckedConfiguration {
+    fn default() -> Self {
+        Self {
+            valid: false,
+            geometry: Geometry::default(),
+            configuration: Configuration::zeroed(),
+        }
+    }
+}
+
+impl PartialEq for CheckedConfiguration {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl CheckedConfiguration {
+    /// Whether the configuration is that of `q` with `geometry`.
+    #[inline]
+    fn is_for(&self, geometry: &Geometry, q: &[f64; 3]) -> bool {
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        let (g, c) = (&self.geometry, &self.configuration);
+        self.valid
+            && same(g.r_base, geometry.r_base)
+            && same(g.r_platform, geometry.r_platform)
+            && same(g.l_arm, geometry.l_arm)
+            && same(g.l_rod, geometry.l_rod)
+            && same(c.q.x, q[0])
+            && same(c.q.y, q[1])
+            && same(c.q.z, q[2])
     }
 }
 
@@ -282,6 +332,7 @@ impl Plant {
             stops,
             state,
             h_max,
+            checked: CheckedConfiguration::default(),
         };
         plant.check_state(&plant.state).map_err(|e| match e {
             PlantError::Kinematics { q, source } => PlantError::NoAssembly {
@@ -352,7 +403,29 @@ impl Plant {
         if n == 0 {
             return Ok(());
         }
-        self.state = self.integrate(&self.state, h / n as f64, n, |_, _| tau)?;
+        let Plant {
+            params,
+            stops,
+            state,
+            checked,
+            ..
+        } = self;
+        let dynamics = Dynamics::new(params);
+        let start = checked.is_for(&params.geometry, &state.q);
+        // the buffer holds the start configuration (when valid) and receives the end's
+        checked.valid = false;
+        *state = integrate_held(
+            &dynamics,
+            stops,
+            state,
+            h / n as f64,
+            n,
+            tau,
+            start,
+            &mut checked.configuration,
+        )?;
+        checked.geometry = params.geometry;
+        checked.valid = true;
         Ok(())
     }
 
@@ -405,6 +478,10 @@ impl Plant {
 
     /// Platform centre `(x, y, z)` (m) by forward kinematics of the current state.
     pub fn platform_position(&self) -> Result<[f64; 3], PlantError> {
+        if self.checked.is_for(&self.params.geometry, &self.state.q) {
+            let x = &self.checked.configuration.x;
+            return Ok([x.x, x.y, x.z]);
+        }
         let q = Vector3::from(self.state.q);
         Kinematics::new(&self.params.geometry)
             .forward(&q)
@@ -423,4 +500,75 @@ impl Plant {
             .energy(&q, &Vector3::from(self.state.qd))
             .map_err(|e| dyn_err(&q, e))
     }
+}
+
+/// [`Plant::integrate`] with the torque `tau` held, for [`Plant::do_step`]: the same operations
+/// in the same order (so the same bits), with the configurations written in place. `buffer`
+/// holds the configuration of `state` when `start` is true (the first stage uses it), and
+/// receives the configuration of the end state, computed by its check.
+#[allow(clippy::too_many_arguments)]
+fn integrate_held(
+    dynamics: &Dynamics,
+    stops: &EndStops,
+    state: &PlantState,
+    dt: f64,
+    n: u64,
+    tau: Vector3<f64>,
+    start: bool,
+    buffer: &mut Configuration,
+) -> Result<PlantState, PlantError> {
+    let kinematics = &dynamics.kinematics;
+    let f = |c: &Configuration, qd: &Vector3<f64>| {
+        let tau = tau + stops.torque(&c.q, qd);
+        dynamics
+            .forward_dynamics_in(c, qd, &tau)
+            .map_err(|e| dyn_err(&c.q, e))
+    };
+    let configuration = |q: &Vector3<f64>, out: &mut Configuration| {
+        kinematics
+            .configuration_into(q, out)
+            .map_err(|e| dyn_err(q, DynamicsError::Kinematics(e)))
+    };
+    let half = 0.5 * dt;
+    let sixth = dt / 6.0;
+    let mut q = Vector3::from(state.q);
+    let mut qd = Vector3::from(state.qd);
+    let mut stage = Configuration::zeroed();
+    let mut have_start = start;
+    for _ in 0..n {
+        if !have_start {
+            configuration(&q, buffer)?;
+        }
+        have_start = false;
+        let a1 = f(buffer, &qd)?;
+        let q2 = q + qd * half;
+        let v2 = qd + a1 * half;
+        configuration(&q2, &mut stage)?;
+        let a2 = f(&stage, &v2)?;
+        let q3 = q + v2 * half;
+        let v3 = qd + a2 * half;
+        configuration(&q3, &mut stage)?;
+        let a3 = f(&stage, &v3)?;
+        let q4 = q + v3 * dt;
+        let v4 = qd + a3 * dt;
+        configuration(&q4, &mut stage)?;
+        let a4 = f(&stage, &v4)?;
+        q += (qd + (v2 + v3) * 2.0 + v4) * sixth;
+        qd += (a1 + (a2 + a3) * 2.0 + a4) * sixth;
+    }
+    let new = PlantState {
+        q: [q.x, q.y, q.z],
+        qd: [qd.x, qd.y, qd.z],
+    };
+    // `Plant::check_state`, keeping the configuration it computes
+    if !new.q.iter().all(|v| v.is_finite()) {
+        return Err(PlantError::NonFinite { what: "q" });
+    }
+    if !new.qd.iter().all(|v| v.is_finite()) {
+        return Err(PlantError::NonFinite { what: "qd" });
+    }
+    kinematics
+        .configuration_into(&q, buffer)
+        .map_err(|source| PlantError::Kinematics { q: new.q, source })?;
+    Ok(new)
 }
