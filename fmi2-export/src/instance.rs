@@ -101,7 +101,31 @@ pub struct Instance<M: Fmi2Model> {
     pub stop_time: Option<f64>,
     /// Set when a step was discarded: the slave cannot go on (`fmi2Terminated` status).
     pub terminate_requested: bool,
+    /// Per value reference, what the get and set functions check, resolved once: see
+    /// [`Access`].
+    pub(crate) access: Box<[Access]>,
 }
+
+/// What `fmi2Get*` and `fmi2Set*` check of one value reference, resolved once per instance from
+/// the variable table, so that a call checks each value by two comparisons: the variable's type
+/// (`None`: no variable has this value reference) and the states in which it may be set (a mask
+/// of [`State`] bits, as [`Instance::check_settable`] decides). A value that fails either goes
+/// through [`Instance::variable`] and [`Instance::check_settable`] for the error message, so the
+/// checks and their messages are those of the variable table.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Access {
+    pub(crate) kind: Option<TypeKind>,
+    pub(crate) settable: u16,
+}
+
+/// The states [`Instance::check_settable`] distinguishes.
+const SETTABLE_STATES: [State; 5] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::EventMode,
+    State::ContinuousTimeMode,
+    State::StepComplete,
+];
 
 impl<M: Fmi2Model> Instance<M> {
     /// A new instance in state `instantiated`.
@@ -130,7 +154,52 @@ impl<M: Fmi2Model> Instance<M> {
             start_time: 0.0,
             stop_time: None,
             terminate_requested: false,
+            access: Self::access_table(),
         }
+    }
+
+    /// The [`Access`] of every value reference `0..VARIABLES.len()`.
+    fn access_table() -> Box<[Access]> {
+        (0..M::VARIABLES.len())
+            .map(
+                |i| match M::VARIABLES.get(i).filter(|s| s.vr as usize == i) {
+                    None => Access::default(),
+                    Some(spec) => Access {
+                        kind: Some(spec.ty.kind()),
+                        settable: SETTABLE_STATES
+                            .iter()
+                            .filter(|&&state| Self::settable_in(spec, state))
+                            .fold(0, |mask, &state| mask | state as u16),
+                    },
+                },
+            )
+            .collect()
+    }
+
+    /// The variable of `vr` if it is of type `expected` (and, with `set`, may be set in the
+    /// current state): two comparisons per value. On failure the error of [`Self::variable`] or
+    /// [`Self::check_settable`].
+    #[inline]
+    pub(crate) fn checked(&self, vr: u32, expected: TypeKind, set: bool) -> CallResult {
+        let a = self.access.get(vr as usize).copied().unwrap_or_default();
+        if a.kind == Some(expected) && (!set || self.state.is_in(a.settable)) {
+            return Ok(());
+        }
+        self.refused(vr, expected, set)
+    }
+
+    /// The error of a value reference that [`Self::checked`] refused.
+    #[cold]
+    #[inline(never)]
+    fn refused(&self, vr: u32, expected: TypeKind, set: bool) -> CallResult {
+        let spec = self.variable(vr, expected)?;
+        if set {
+            self.check_settable(spec)?;
+        }
+        Err(Failure::error(format!(
+            "value reference {vr}: refused by the access table but not by the variable table \
+             (an internal inconsistency)"
+        )))
     }
 
     /// Back to the state after `fmi2Instantiate` (`fmi2Reset`); the logger settings stay.
@@ -172,7 +241,22 @@ impl<M: Fmi2Model> Instance<M> {
     /// constant; afterwards inputs and tunable parameters; in continuous-time mode only
     /// continuous inputs.
     pub fn check_settable(&self, spec: &VarSpec) -> CallResult {
-        let ok = match self.state {
+        if Self::settable_in(spec, self.state) {
+            Ok(())
+        } else {
+            Err(Failure::error(format!(
+                "variable \"{}\" (causality {}, variability {}) cannot be set in state {}",
+                spec.name,
+                spec.causality.as_str(),
+                spec.variability.as_str(),
+                self.state.name()
+            )))
+        }
+    }
+
+    /// Whether `spec` may be set in `state` (see [`Self::check_settable`]).
+    fn settable_in(spec: &VarSpec, state: State) -> bool {
+        match state {
             // The common case first: inputs between steps.
             State::StepComplete | State::EventMode => {
                 spec.causality == Causality::Input
@@ -202,17 +286,6 @@ impl<M: Fmi2Model> Instance<M> {
                             .any(|d| d.derivative_of == Some(spec.name)))
             }
             _ => false,
-        };
-        if ok {
-            Ok(())
-        } else {
-            Err(Failure::error(format!(
-                "variable \"{}\" (causality {}, variability {}) cannot be set in state {}",
-                spec.name,
-                spec.causality.as_str(),
-                spec.variability.as_str(),
-                self.state.name()
-            )))
         }
     }
 

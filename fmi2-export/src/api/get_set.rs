@@ -30,10 +30,8 @@ macro_rules! getter {
                         let vrs = slice(vr, nvr, "vr")?;
                         let values = slice_mut(value, nvr, "value")?;
                         for (&$vr, v) in vrs.iter().zip(values.iter_mut()) {
-                            let spec = $inst.variable($vr, TypeKind::$kind)?;
-                            *v = ($get).map_err(|e| {
-                                Failure::from(e).with_context(spec.name)
-                            })?;
+                            $inst.checked($vr, TypeKind::$kind, false)?;
+                            *v = ($get).map_err(|e| Failure::from(e).with_context::<M>($vr))?;
                         }
                         Ok(Fmi2Status::Ok)
                     },
@@ -44,8 +42,12 @@ macro_rules! getter {
 }
 
 impl Failure {
-    fn with_context(mut self, variable: &str) -> Self {
-        self.message = format!("variable \"{variable}\": {}", self.message);
+    /// The failure of a model's get or set, naming the variable of `vr` (a value reference that
+    /// [`crate::instance::Instance::checked`] accepted, so it has a row in the table).
+    #[cold]
+    fn with_context<M: Fmi2Model>(mut self, vr: Fmi2ValueReference) -> Self {
+        let name = M::VARIABLES.get(vr as usize).map_or("?", |s| s.name);
+        self.message = format!("variable \"{name}\": {}", self.message);
         self
     }
 }
@@ -129,9 +131,8 @@ macro_rules! setter {
                         let vrs = slice(vr, nvr, "vr")?;
                         let values = slice(value, nvr, "value")?;
                         for (&$vr, &$v) in vrs.iter().zip(values.iter()) {
-                            let spec = $inst.variable($vr, TypeKind::$kind)?;
-                            $inst.check_settable(spec)?;
-                            ($set).map_err(|e| Failure::from(e).with_context(spec.name))?;
+                            $inst.checked($vr, TypeKind::$kind, true)?;
+                            ($set).map_err(|e| Failure::from(e).with_context::<M>($vr))?;
                         }
                         Ok(Fmi2Status::Ok)
                     },
