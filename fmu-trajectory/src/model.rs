@@ -15,6 +15,7 @@
 //!   reachable sample, never NaN.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 use delta::{Kinematics, PaperTrajectory, RobotParams};
 use fmi2_export::{Fmi2Model, ModelError, ModelInfo, ModelResult, VarSpec};
@@ -30,12 +31,33 @@ pub type Sample = [f64; 9];
 /// computed without being kept.
 pub const MEMO_CAPACITY: usize = 1 << 16;
 
+/// Hashes the bits of a time by one multiplication and a shift: the memo's keys are times of one
+/// run, not input an adversary chooses, and the default hasher (SipHash) cost more than the
+/// rest of a step's lookup.
+#[derive(Clone, Copy, Debug, Default)]
+struct TimeHasher(u64);
+
+impl Hasher for TimeHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(self.0.rotate_left(8) ^ u64::from(b));
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        let h = x.wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        self.0 = h ^ (h >> 32);
+    }
+}
+
 /// Samples already computed for one geometry, by the bits of their time. Not part of the
 /// model's state: two models that differ only in their memos are equal.
 #[derive(Clone, Debug, Default)]
 struct Memo {
     geometry: [u64; 4],
-    samples: HashMap<u64, Sample>,
+    samples: HashMap<u64, Sample, BuildHasherDefault<TimeHasher>>,
 }
 
 impl PartialEq for Memo {
