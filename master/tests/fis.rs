@@ -57,6 +57,22 @@ fn master(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// `master fis --fis examples/fis/<example> --pid-type --out <dir>/<name>`: its FMU, and what
+/// the command said.
+fn pid_type_fmu(example: &str, dir: &std::path::Path, name: &str) -> (std::path::PathBuf, String) {
+    let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/fis");
+    let fmu = dir.join(name);
+    let said = ok(&[
+        "fis",
+        "--fis",
+        examples.join(example).to_str().unwrap(),
+        "--pid-type",
+        "--out",
+        fmu.to_str().unwrap(),
+    ]);
+    (fmu, said)
+}
+
 fn ok(args: &[&str]) -> String {
     let o = master(args);
     assert!(
@@ -72,16 +88,7 @@ fn a_fis_controller_fmu_drops_into_the_paper_loop_and_tunes() {
     let fmus = common::fmu_dir();
     let fmu_dir = fmus.to_str().unwrap();
     let dir = common::scratch("fis-loop");
-    let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/fis");
-    let paper = dir.join("paper.fmu");
-    let said = ok(&[
-        "fis",
-        "--fis",
-        examples.join("paper_it2.fis").to_str().unwrap(),
-        "--pid-type",
-        "--out",
-        paper.to_str().unwrap(),
-    ]);
+    let (paper, said) = pid_type_fmu("paper_it2.fis", &dir, "paper.fmu");
     assert!(said.contains("GUID"), "{said}");
     // The paper's core written as a .fis file, in the PID-type structure: the loop is that of
     // the controller FMU bit for bit.
@@ -108,15 +115,7 @@ fn a_fis_controller_fmu_drops_into_the_paper_loop_and_tunes() {
     );
     // A 3x3 rule base of this project tunes at a Ku; the sweep over alpha and --alpha are
     // refused for it, naming why.
-    let small = dir.join("small.fmu");
-    ok(&[
-        "fis",
-        "--fis",
-        examples.join("it2_pid_3x3.fis").to_str().unwrap(),
-        "--pid-type",
-        "--out",
-        small.to_str().unwrap(),
-    ]);
+    let (small, _) = pid_type_fmu("it2_pid_3x3.fis", &dir, "small.fmu");
     let c = small.to_str().unwrap();
     let out = dir.join("tune");
     let said = ok(&[
@@ -165,16 +164,7 @@ fn a_fis_controller_fmu_drops_into_the_paper_loop_and_tunes() {
 fn the_paper_runs_on_a_fis_controller_with_step_1_at_its_own_sets() {
     let fmus = common::fmu_dir();
     let dir = common::scratch("fis-paper");
-    let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/fis");
-    let small = dir.join("small.fmu");
-    ok(&[
-        "fis",
-        "--fis",
-        examples.join("it2_pid_3x3.fis").to_str().unwrap(),
-        "--pid-type",
-        "--out",
-        small.to_str().unwrap(),
-    ]);
+    let (small, _) = pid_type_fmu("it2_pid_3x3.fis", &dir, "small.fmu");
     let out = dir.join("paper");
     let said = ok(&[
         "paper",

@@ -4,8 +4,10 @@ use std::path::PathBuf;
 
 use clap::Args;
 use cosim::system::{Algorithm, Override};
+use master::experiments::Evaluator;
 use master::experiments::scenarios::Aggregate;
 use master::experiments::sweep::KuRule;
+use master::experiments::tune::TuneConfig;
 
 #[derive(Args, Clone)]
 pub struct SystemArgs {
@@ -75,6 +77,26 @@ pub struct NsgaArgs {
     /// (the paper's f1 <= 10 "to improve the computational efficiency").
     #[arg(long)]
     pub no_early_stop: bool,
+}
+
+impl NsgaArgs {
+    /// A tuning with these NSGA-II settings (not a resume).
+    pub fn tune_config(&self, label: &str, alpha: Option<f64>, ku: f64) -> TuneConfig {
+        TuneConfig {
+            label: label.into(),
+            alpha,
+            ku,
+            pop: self.pop,
+            generations: self.generations,
+            seed: self.seed,
+            resume: false,
+        }
+    }
+
+    /// The evaluator of a tuning among `e`: with the f1 early stop unless `--no-early-stop`.
+    pub fn evaluator<'a>(&self, e: &'a super::session::Evaluators) -> &'a Evaluator {
+        if self.no_early_stop { &e.0 } else { &e.1 }
+    }
 }
 
 /// Robust tuning: the scenarios each candidate runs and how their objectives combine.

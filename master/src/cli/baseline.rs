@@ -81,17 +81,8 @@ pub fn baseline(
             .unwrap_or(master::paper::PAPER_KU)
         }
     };
-    let cfg = TuneConfig {
-        label: master::paper::labels::TYPE1.into(),
-        alpha: Some(0.0),
-        ku,
-        pop: nsga.pop,
-        generations: nsga.generations,
-        seed: nsga.seed,
-        resume: false,
-    };
-    let evaluator = if nsga.no_early_stop { &e.0 } else { &e.1 };
-    let t = tune_run(evaluator, &cfg, common)?;
+    let cfg = nsga.tune_config(master::paper::labels::TYPE1, Some(0.0), ku);
+    let t = tune_run(nsga.evaluator(e), &cfg, common)?;
     print_tune(&t, common)?;
     Ok((pid, t))
 }

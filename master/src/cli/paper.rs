@@ -76,18 +76,12 @@ pub fn paper(
         (None, None) => unreachable!("step 1 gave one of them"),
     };
     // Step 2 at our step-1 alpha and Ku, then at the paper's (docs/model.md 3.4).
-    let evaluator = if nsga.no_early_stop { &e.0 } else { &e.1 };
     let step2 = |label: &str, alpha: Option<f64>, ku: f64| -> Result<TuneResult> {
-        let cfg = TuneConfig {
-            label: label.into(),
-            alpha,
-            ku,
-            pop: nsga.pop,
-            generations: nsga.generations,
-            seed: nsga.seed,
-            resume: false,
-        };
-        let t = tune_run(evaluator, &cfg, common)?;
+        let t = tune_run(
+            nsga.evaluator(e),
+            &nsga.tune_config(label, alpha, ku),
+            common,
+        )?;
         print_tune(&t, common)?;
         Ok(t)
     };

@@ -177,15 +177,10 @@ pub fn tune_with(
         );
     }
     let cfg = TuneConfig {
-        label: label.into(),
-        alpha,
-        ku,
-        pop: nsga.pop,
-        generations: nsga.generations,
-        seed: nsga.seed,
         resume,
+        ..nsga.tune_config(label, alpha, ku)
     };
-    let evaluator = if nsga.no_early_stop { &e.0 } else { &e.1 };
+    let evaluator = nsga.evaluator(e);
     let t = match scenarios {
         None => tune_run(evaluator, &cfg, common)?,
         Some(set) => tune_in(&e.0, &cfg, Some((set, evaluator.early_stop_f1)), common)?,
