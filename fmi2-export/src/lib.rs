@@ -39,7 +39,7 @@ pub mod units;
 pub mod vars;
 pub mod xml;
 
-pub use model::{Fmi2Model, InstantiateArgs, ModelError, ModelInfo, ModelResult};
+pub use model::{EventUpdate, Fmi2Model, InstantiateArgs, ModelError, ModelInfo, ModelResult};
 pub use vars::{Causality, Initial, ScalarType, VarSpec, Variability};
 
 /// Exports every FMI 2.0 function for the model type `$model` (which implements

@@ -83,6 +83,22 @@ pub struct ModelInfo {
     pub default_experiment: (f64, f64, f64),
 }
 
+/// What a model reports from one event iteration (`fmi2NewDiscreteStates`, FMI 2.0 section
+/// 3.2.2, `fmi2EventInfo`); the default is "no further iteration, no time event".
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EventUpdate {
+    /// Another iteration is needed at the same time instant (super-dense time).
+    pub new_discrete_states_needed: bool,
+    /// The model asks the importer to end the simulation.
+    pub terminate_simulation: bool,
+    /// The nominal values of the continuous states changed.
+    pub nominals_of_continuous_states_changed: bool,
+    /// The continuous states were re-initialized (the importer must read them again).
+    pub values_of_continuous_states_changed: bool,
+    /// The next time event, if any (must not be before the current time).
+    pub next_event_time: Option<f64>,
+}
+
 /// A model that the layer can export. Value references are row positions of
 /// [`Fmi2Model::VARIABLES`]; the layer has checked type, causality, variability and the current
 /// state before any `get_*`/`set_*` hook is called, and checks Real values for finiteness on the
@@ -92,6 +108,12 @@ pub trait Fmi2Model: Sized + Clone + Send + Serialize + DeserializeOwned + 'stat
     const INFO: ModelInfo;
     /// The variable table (build it with [`variables!`](crate::variables)).
     const VARIABLES: &'static [VarSpec];
+    /// Number of event indicators (Model Exchange, `numberOfEventIndicators`); a model with
+    /// state events implements [`Fmi2Model::event_indicators`] (docs/model-exchange.md 2).
+    const NUMBER_OF_EVENT_INDICATORS: usize = 0;
+    /// Whether the model needs `fmi2CompletedIntegratorStep` (it asks for step events there):
+    /// `completedIntegratorStepNotNeeded` is its negation.
+    const NEEDS_COMPLETED_INTEGRATOR_STEP: bool = false;
 
     /// A model with every variable at its start value.
     fn instantiate() -> Self;
@@ -199,6 +221,32 @@ pub trait Fmi2Model: Sized + Clone + Send + Serialize + DeserializeOwned + 'stat
     fn derivatives(&mut self, dx: &mut [f64]) -> ModelResult {
         let _ = dx;
         Err(ModelError::error("this model has no continuous states"))
+    }
+
+    /// Model Exchange: writes the event indicators into `z` (length
+    /// [`Fmi2Model::NUMBER_OF_EVENT_INDICATORS`]) at the current time, states and inputs. A
+    /// state event happens where one changes between `z > 0` and `z <= 0`.
+    fn event_indicators(&mut self, z: &mut [f64]) -> ModelResult {
+        let _ = z;
+        Ok(())
+    }
+
+    /// Model Exchange, Event Mode (`fmi2NewDiscreteStates`) at `time`: handle the events of
+    /// this instant (time events due, indicators that changed sign, a step event), update the
+    /// discrete variables and, where the model re-initializes them, the continuous states. The
+    /// first call after `fmi2ExitInitializationMode` gives the first time event. The default
+    /// has no discrete states and no events.
+    fn new_discrete_states(&mut self, time: f64) -> ModelResult<EventUpdate> {
+        let _ = time;
+        Ok(EventUpdate::default())
+    }
+
+    /// Model Exchange: `fmi2CompletedIntegratorStep` at `time` after an accepted integrator
+    /// step; returns (enter Event Mode, terminate the simulation). The default asks for
+    /// neither.
+    fn completed_integrator_step(&mut self, time: f64) -> ModelResult<(bool, bool)> {
+        let _ = time;
+        Ok((false, false))
     }
 
     /// Model Exchange: nominal values of the states (default 1).

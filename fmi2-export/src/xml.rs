@@ -160,7 +160,7 @@ pub fn render_with_guid<M: Fmi2Model>(guid: &str) -> String {
         Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)),
     );
 
-    let n_event_indicators = "0".to_string();
+    let n_event_indicators = M::NUMBER_OF_EVENT_INDICATORS.to_string();
     let mut root = BytesStart::new("fmiModelDescription");
     root.push_attribute(("fmiVersion", "2.0"));
     root.push_attribute(("modelName", info.model_name));
@@ -187,7 +187,14 @@ pub fn render_with_guid<M: Fmi2Model>(guid: &str) -> String {
         for a in common {
             me.push_attribute(a);
         }
-        me.push_attribute(("completedIntegratorStepNotNeeded", "true"));
+        me.push_attribute((
+            "completedIntegratorStepNotNeeded",
+            if M::NEEDS_COMPLETED_INTEGRATOR_STEP {
+                "false"
+            } else {
+                "true"
+            },
+        ));
         emit(&mut w, Event::Empty(me));
     }
     if info.co_simulation {

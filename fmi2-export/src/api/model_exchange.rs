@@ -21,7 +21,9 @@ pub unsafe fn enter_event_mode<M: Fmi2Model>(c: Fmi2Component) -> Fmi2Status {
     }
 }
 
-/// `fmi2NewDiscreteStates`: these models have no discrete states or events.
+/// `fmi2NewDiscreteStates`: one event iteration of the model at the instance's time
+/// ([`Fmi2Model::new_discrete_states`]); a next event time that is not finite or lies before
+/// the current time is an error of the model, never passed on.
 ///
 /// # Safety
 /// `event_info` is null or writable.
@@ -31,9 +33,31 @@ pub unsafe fn new_discrete_states<M: Fmi2Model>(
 ) -> Fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        call::<M>(c, Function::NewDiscreteStates, String::new, |_| {
+        call::<M>(c, Function::NewDiscreteStates, String::new, |inst| {
             let info = out(event_info, "fmi2EventInfo")?;
             *info = Fmi2EventInfo::default();
+            let time = inst.time;
+            let update = inst.model.new_discrete_states(time)?;
+            if let Some(next) = update.next_event_time
+                && !(next.is_finite() && next >= time)
+            {
+                return Err(Failure::error(format!(
+                    "the model's next event time {next:?} is not a finite time at or after \
+                     the current time {time:?}"
+                )));
+            }
+            let b = |x: bool| if x { FMI2_TRUE } else { FMI2_FALSE };
+            info.new_discrete_states_needed = b(update.new_discrete_states_needed);
+            info.terminate_simulation = b(update.terminate_simulation);
+            info.nominals_of_continuous_states_changed =
+                b(update.nominals_of_continuous_states_changed);
+            info.values_of_continuous_states_changed =
+                b(update.values_of_continuous_states_changed);
+            info.next_event_time_defined = b(update.next_event_time.is_some());
+            info.next_event_time = update.next_event_time.unwrap_or(0.0);
+            if update.terminate_simulation {
+                inst.log_event(&format!("the model asks to terminate at t = {time:?}"));
+            }
             Ok(Fmi2Status::Ok)
         })
     }
@@ -53,7 +77,8 @@ pub unsafe fn enter_continuous_time_mode<M: Fmi2Model>(c: Fmi2Component) -> Fmi2
     }
 }
 
-/// `fmi2CompletedIntegratorStep`: never asks for an event or termination.
+/// `fmi2CompletedIntegratorStep`: the model says whether it needs Event Mode (a step event)
+/// or asks to terminate ([`Fmi2Model::completed_integrator_step`]).
 ///
 /// # Safety
 /// The two output pointers are null or writable.
@@ -65,9 +90,14 @@ pub unsafe fn completed_integrator_step<M: Fmi2Model>(
 ) -> Fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        call::<M>(c, Function::CompletedIntegratorStep, String::new, |_| {
-            *out(enter_event_mode, "enterEventMode")? = FMI2_FALSE;
-            *out(terminate_simulation, "terminateSimulation")? = FMI2_FALSE;
+        call::<M>(c, Function::CompletedIntegratorStep, String::new, |inst| {
+            let enter = out(enter_event_mode, "enterEventMode")?;
+            *enter = FMI2_FALSE;
+            let terminate = out(terminate_simulation, "terminateSimulation")?;
+            *terminate = FMI2_FALSE;
+            let (e, t) = inst.model.completed_integrator_step(inst.time)?;
+            *enter = if e { FMI2_TRUE } else { FMI2_FALSE };
+            *terminate = if t { FMI2_TRUE } else { FMI2_FALSE };
             Ok(Fmi2Status::Ok)
         })
     }
@@ -191,13 +221,15 @@ pub unsafe fn get_derivatives<M: Fmi2Model>(
     }
 }
 
-/// `fmi2GetEventIndicators`: these models have none, so `ni` must be 0.
+/// `fmi2GetEventIndicators`: `ni` must be the model's
+/// [`Fmi2Model::NUMBER_OF_EVENT_INDICATORS`] (0 for a model without state events); a value
+/// that is not finite is an error, never passed on.
 ///
 /// # Safety
-/// Standard pointer contract.
+/// `indicators` is null or holds `ni` writable elements.
 pub unsafe fn get_event_indicators<M: Fmi2Model>(
     c: Fmi2Component,
-    _indicators: *mut Fmi2Real,
+    indicators: *mut Fmi2Real,
     ni: usize,
 ) -> Fmi2Status {
     // SAFETY: forwarded contract.
@@ -206,12 +238,19 @@ pub unsafe fn get_event_indicators<M: Fmi2Model>(
             c,
             Function::GetEventIndicators,
             || format!("ni={ni}"),
-            |_| {
-                if ni != 0 {
+            |inst| {
+                let n = M::NUMBER_OF_EVENT_INDICATORS;
+                if ni != n {
                     return Err(Failure::error(format!(
-                        "ni is {ni}, this model has 0 event indicators"
+                        "ni is {ni}, this model has {n} event indicators"
                     )));
                 }
+                if n == 0 {
+                    return Ok(Fmi2Status::Ok);
+                }
+                let z = slice_mut(indicators, ni, "eventIndicators")?;
+                inst.model.event_indicators(z)?;
+                check_finite(z, "eventIndicators")?;
                 Ok(Fmi2Status::Ok)
             },
         )
