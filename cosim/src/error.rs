@@ -35,6 +35,20 @@ pub enum Error {
         /// What the FMU logged about it.
         messages: Vec<String>,
     },
+    /// The Model Exchange integration of an FMU failed: a value the FMU gave cannot be
+    /// integrated (a derivative or event indicator that is not finite), the step size fell
+    /// under the solver's minimum, or the event iteration did not settle (docs/model-exchange.md).
+    #[error("FMU \"{fmu}\": {call} at t = {time}: {message}")]
+    Solver {
+        /// The FMU's name in the system.
+        fmu: String,
+        /// The FMI function (or solver stage) involved.
+        call: &'static str,
+        /// The time of the failure.
+        time: f64,
+        /// What happened.
+        message: String,
+    },
     /// The system description is invalid.
     #[error("{origin}: {message}")]
     Config {

@@ -9,6 +9,7 @@
 pub mod error;
 pub mod fmu;
 pub mod logcapture;
+pub mod me;
 pub mod output;
 pub mod runner;
 pub mod ssp;

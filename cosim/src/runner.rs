@@ -23,7 +23,7 @@
 use std::sync::Arc;
 
 use crate::error::{Error, Result};
-use crate::fmu::{FmuArchive, Slave, VarInfo, VarType};
+use crate::fmu::{FmuArchive, Integration, Slave, VarInfo, VarType};
 use crate::system::{Algorithm, SystemConfig};
 
 /// Where a value comes from: output slot `slot` of FMU `fmu`.
@@ -58,6 +58,8 @@ pub struct ParamHandle {
 pub struct System {
     config: SystemConfig,
     fmus: Vec<Arc<FmuArchive>>,
+    /// Per FMU, its interface and solver.
+    integration: Vec<Integration>,
     sampled: Vec<bool>,
     parameters: Vec<Vec<(ParamHandle, ParamValue)>>,
     /// String parameters: per FMU, (value reference, text).
@@ -93,8 +95,11 @@ impl System {
         let origin = config.origin.label.clone();
         let bad = |m: String| Error::config(&origin, m);
         let mut fmus = Vec::new();
+        let mut integration = Vec::new();
         for f in &config.fmu {
-            fmus.push(Arc::new(FmuArchive::load(&f.name, &config.fmu_path(f))?));
+            let archive = FmuArchive::load(&f.name, &config.fmu_path(f))?;
+            integration.push(archive.integration(f)?);
+            fmus.push(Arc::new(archive));
         }
         let index_of = |name: &str| config.fmu.iter().position(|f| f.name == name);
         // Sources are numbered per FMU and type while the system is read; once every source
@@ -253,6 +258,7 @@ impl System {
         Ok(System {
             config,
             fmus,
+            integration,
             sampled,
             parameters,
             string_parameters,
@@ -265,7 +271,12 @@ impl System {
         })
     }
 
-    /// The configuration.
+    /// Per FMU (in the system's order), how it is run: its interface and solver.
+    pub fn integration(&self) -> &[Integration] {
+        &self.integration
+    }
+
+    /// The system description.
     pub fn config(&self) -> &SystemConfig {
         &self.config
     }
@@ -445,7 +456,8 @@ impl Runner {
         let slaves = system
             .fmus
             .iter()
-            .map(|f| f.instantiate())
+            .zip(&system.integration)
+            .map(|(f, how)| f.instantiate_as(*how))
             .collect::<Result<Vec<_>>>()?;
         let values = system
             .reads
@@ -648,8 +660,16 @@ impl Runner {
                 self.set_inputs(&sys, i)?;
             }
         }
-        for s in &mut self.slaves {
-            s.exit_initialization_mode()?;
+        // A Model Exchange FMU may ask to terminate in its initial event iteration: the run
+        // then ends with the row at t0.
+        let mut ended_at_start = None;
+        for (i, s) in self.slaves.iter_mut().enumerate() {
+            if s.exit_initialization_mode()? && ended_at_start.is_none() {
+                ended_at_start = Some(i);
+            }
+        }
+        if let Some(i) = ended_at_start {
+            result.terminated_by = Some((sys.config.fmu[i].name.clone(), t0));
         }
         for i in 0..n_fmus {
             self.read(&sys, i)?;
@@ -660,7 +680,7 @@ impl Runner {
             let t = t0 + k as f64 * h;
             row[0] = t;
             self.record_at_tk(&sys, &mut row);
-            if k < n {
+            if k < n && result.terminated_by.is_none() {
                 let mut ended = None;
                 match sys.config.algorithm {
                     Algorithm::GaussSeidel => {

@@ -576,9 +576,14 @@ pub fn export(config: &SystemConfig, out: &Path) -> Result<Exported> {
     x.push_str("    <ssd:Elements>\n");
     for (fi, f) in config.fmu.iter().enumerate() {
         x.push_str(&format!(
-            "      <ssd:Component name=\"{}\" type=\"{FMU_MIME}\" source=\"{}\">\n",
+            "      <ssd:Component name=\"{}\" type=\"{FMU_MIME}\" source=\"{}\"{}>\n",
             esc(&f.name),
-            esc(&sources[fi])
+            esc(&sources[fi]),
+            match f.interface {
+                None => "",
+                Some(crate::system::Interface::CoSimulation) => " implementation=\"CoSimulation\"",
+                Some(crate::system::Interface::ModelExchange) => " implementation=\"ModelExchange\"",
+            }
         ));
         if !connectors[fi].is_empty() {
             x.push_str("        <ssd:Connectors>\n");
@@ -632,9 +637,21 @@ pub fn export(config: &SystemConfig, out: &Path) -> Result<Exported> {
             }
             x.push_str("                </ssv:Parameters>\n              </ssv:ParameterSet>\n            </ssd:ParameterValues>\n          </ssd:ParameterBinding>\n        </ssd:ParameterBindings>\n");
         }
+        let mut ours = String::new();
         if f.sampled {
+            ours.push_str(" sampled=\"true\"");
+        }
+        if let Some(solver) = f.solver {
+            ours.push_str(&format!(" solver=\"{}\"", solver.as_str()));
+        }
+        for (key, value) in [("rtol", f.rtol), ("atol", f.atol), ("h_max", f.h_max)] {
+            if let Some(v) = value {
+                ours.push_str(&format!(" {key}=\"{}\"", xml_f64(v)));
+            }
+        }
+        if !ours.is_empty() {
             x.push_str(&format!(
-                "        <ssd:Annotations>\n          <ssc:Annotation type=\"{COSIM_ANNOTATION}\"><cosim:Component sampled=\"true\"/></ssc:Annotation>\n        </ssd:Annotations>\n"
+                "        <ssd:Annotations>\n          <ssc:Annotation type=\"{COSIM_ANNOTATION}\"><cosim:Component{ours}/></ssc:Annotation>\n        </ssd:Annotations>\n"
             ));
         }
         x.push_str("      </ssd:Component>\n");
@@ -1167,13 +1184,17 @@ fn import_component(label: &str, base_dir: &Path, e: &Node) -> Result<ImportedCo
             "{owner}: type \"{ty}\" is not supported (only {FMU_MIME})"
         )));
     }
-    if let Some(imp) = e.attr("implementation")
-        && !matches!(imp, "any" | "CoSimulation")
-    {
-        return Err(bad(format!(
-            "{owner}: implementation \"{imp}\" is not supported (this master runs Co-Simulation FMUs)"
-        )));
-    }
+    let interface = match e.attr("implementation") {
+        None | Some("any") => None,
+        Some("CoSimulation") => Some(crate::system::Interface::CoSimulation),
+        Some("ModelExchange") => Some(crate::system::Interface::ModelExchange),
+        Some(imp) => {
+            return Err(bad(format!(
+                "{owner}: implementation \"{imp}\" is not supported (this master runs \
+                 CoSimulation and ModelExchange FMUs)"
+            )));
+        }
+    };
     let source = e
         .attr("source")
         .ok_or_else(|| bad(format!("{owner} has no source")))?;
@@ -1260,16 +1281,42 @@ fn import_component(label: &str, base_dir: &Path, e: &Node) -> Result<ImportedCo
             }
         }
     }
-    let sampled = annotations(e, COSIM_ANNOTATION)
+    let ours: Vec<_> = annotations(e, COSIM_ANNOTATION)
         .filter_map(|a| a.child(NS_COSIM, "Component"))
-        .any(|c| c.attr("sampled") == Some("true"));
+        .collect();
+    let sampled = ours.iter().any(|c| c.attr("sampled") == Some("true"));
+    // The Model Exchange settings (docs/model-exchange.md 4): attributes of this crate's
+    // annotation, checked as the TOML keys are.
+    let mut config = FmuConfig {
+        sampled,
+        parameters,
+        interface,
+        ..FmuConfig::new(name, path)
+    };
+    for c in &ours {
+        if let Some(text) = c.attr("solver") {
+            config.solver = Some(
+                text.parse()
+                    .map_err(|why: String| bad(format!("{owner}: {why}")))?,
+            );
+        }
+        for (key, slot) in [
+            ("rtol", &mut config.rtol),
+            ("atol", &mut config.atol),
+            ("h_max", &mut config.h_max),
+        ] {
+            if let Some(text) = c.attr(key) {
+                *slot = Some(text.trim().parse::<f64>().map_err(|_| {
+                    bad(format!("{owner}: {key} = \"{text}\" is not a number"))
+                })?);
+            }
+        }
+    }
+    config
+        .check_integration()
+        .map_err(|why| bad(format!("{owner}: {why}")))?;
     Ok(ImportedComponent {
-        config: FmuConfig {
-            name: name.to_string(),
-            path,
-            sampled,
-            parameters,
-        },
+        config,
         connectors,
     })
 }

@@ -34,6 +34,72 @@ impl std::str::FromStr for Algorithm {
     }
 }
 
+/// The FMI interface an FMU is run through.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Interface {
+    /// The FMU steps itself (`fmi2DoStep`).
+    CoSimulation,
+    /// The master integrates the FMU's derivatives and handles its events
+    /// (docs/model-exchange.md).
+    ModelExchange,
+}
+
+impl Interface {
+    /// The TOML spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Interface::CoSimulation => "co-simulation",
+            Interface::ModelExchange => "model-exchange",
+        }
+    }
+}
+
+/// The integration method of a Model Exchange FMU (docs/model-exchange.md 3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Solver {
+    /// Classical Runge-Kutta 4, fixed steps of at most `h_max`.
+    Rk4,
+    /// Forward Euler, fixed steps of at most `h_max`.
+    Euler,
+    /// diffsol's Tsitouras 5(4) explicit Runge-Kutta with error control (rtol, atol), dense
+    /// output and root finding: the default.
+    Tsit45,
+}
+
+impl Solver {
+    /// The TOML spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Solver::Rk4 => "rk4",
+            Solver::Euler => "euler",
+            Solver::Tsit45 => "tsit45",
+        }
+    }
+
+    /// Whether the method has error control (rtol, atol).
+    pub fn is_adaptive(self) -> bool {
+        matches!(self, Solver::Tsit45)
+    }
+}
+
+impl std::str::FromStr for Solver {
+    type Err = String;
+
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "rk4" => Ok(Solver::Rk4),
+            "euler" => Ok(Solver::Euler),
+            "tsit45" => Ok(Solver::Tsit45),
+            _ => Err(format!("unknown solver \"{s}\" (rk4, euler or tsit45)")),
+        }
+    }
+}
+
+/// The default relative tolerance of the adaptive solver.
+pub const DEFAULT_RTOL: f64 = 1e-8;
+
 /// One FMU of the system.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -46,9 +112,91 @@ pub struct FmuConfig {
     /// [t_k, t_k + h) and are recorded at t_k.
     #[serde(default)]
     pub sampled: bool,
+    /// The interface to run it through; default: Co-Simulation when the FMU offers it, else
+    /// Model Exchange.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interface: Option<Interface>,
+    /// Model Exchange: the integration method (default [`Solver::Tsit45`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solver: Option<Solver>,
+    /// Model Exchange, adaptive solver: relative tolerance (default [`DEFAULT_RTOL`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rtol: Option<f64>,
+    /// Model Exchange, adaptive solver: absolute tolerance (default: rtol).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub atol: Option<f64>,
+    /// Model Exchange: the largest integration step (s); the fixed step of rk4 and euler
+    /// (default: the communication step), a bound of the adaptive solver's steps (default:
+    /// none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub h_max: Option<f64>,
     /// Parameter values by variable name (Real, Integer or Boolean).
     #[serde(default)]
     pub parameters: BTreeMap<String, toml::Value>,
+}
+
+impl FmuConfig {
+    /// An FMU `name` at `path` with no parameters and every setting at its default.
+    pub fn new(name: impl Into<String>, path: impl Into<PathBuf>) -> Self {
+        FmuConfig {
+            name: name.into(),
+            path: path.into(),
+            sampled: false,
+            interface: None,
+            solver: None,
+            rtol: None,
+            atol: None,
+            h_max: None,
+            parameters: BTreeMap::new(),
+        }
+    }
+
+    /// Checks the Model Exchange settings: positive finite numbers, and none of them for an FMU
+    /// run as Co-Simulation; `Err` names the key.
+    pub fn check_integration(&self) -> std::result::Result<(), String> {
+        for (key, value) in [("rtol", self.rtol), ("atol", self.atol), ("h_max", self.h_max)] {
+            if let Some(x) = value
+                && !(x.is_finite() && x > 0.0)
+            {
+                return Err(format!(
+                    "FMU \"{}\": {key} = {x:?} must be a finite positive number",
+                    self.name
+                ));
+            }
+        }
+        let me_keys: Vec<&str> = [
+            ("solver", self.solver.is_some()),
+            ("rtol", self.rtol.is_some()),
+            ("atol", self.atol.is_some()),
+            ("h_max", self.h_max.is_some()),
+        ]
+        .iter()
+        .filter(|(_, set)| *set)
+        .map(|(k, _)| *k)
+        .collect();
+        if self.interface == Some(Interface::CoSimulation) && !me_keys.is_empty() {
+            return Err(format!(
+                "FMU \"{}\": {} apply to Model Exchange only, but interface = \"co-simulation\"",
+                self.name,
+                me_keys.join(", ")
+            ));
+        }
+        if let Some(solver) = self.solver
+            && !solver.is_adaptive()
+        {
+            for (key, set) in [("rtol", self.rtol.is_some()), ("atol", self.atol.is_some())] {
+                if set {
+                    return Err(format!(
+                        "FMU \"{}\": {key} applies to the adaptive solver (tsit45), not to \
+                         solver = \"{}\" (a fixed step of h_max)",
+                        self.name,
+                        solver.as_str()
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A connection `from = "fmu.output"` `to = "fmu.input"`, or `to = "fmu.parameter"`: a
@@ -243,6 +391,9 @@ impl SystemConfig {
                     "FMU name \"{}\" is reserved or contains a dot",
                     f.name
                 ));
+            }
+            if let Err(why) = f.check_integration() {
+                return bad(why);
             }
             if self.fmu[..i].iter().any(|g| g.name == f.name) {
                 return bad(format!("two FMUs are named \"{}\"", f.name));
