@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="events" guid="{4007a407-25d4-573d-8f45-fa8dacb6b714}" description="Test-only Model Exchange FMU: a bouncing ball (state events), a stair (time events), apex step events and an optional terminate request" author="it2flc-delta project (test support)" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="1">
-  <ModelExchange modelIdentifier="events" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" completedIntegratorStepNotNeeded="true"/>
+<fmiModelDescription fmiVersion="2.0" modelName="events" guid="{84e5b749-9211-549f-81cc-c4dc1f7bcc02}" description="Test-only Model Exchange FMU: a bouncing ball (state events), a stair (time events), apex step events and an optional terminate request" author="it2flc-delta project (test support)" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="1">
+  <ModelExchange modelIdentifier="events" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" completedIntegratorStepNotNeeded="false"/>
   <UnitDefinitions>
     <Unit name="1">
       <BaseUnit/>
@@ -91,6 +91,14 @@
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="max_bounces" valueReference="15" description="at this bounce the FMU asks to terminate the simulation (0: never)" causality="parameter" variability="fixed">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="singular_at" valueReference="16" description="test of the importer&apos;s errors: when positive, der(v) gains 1 / (singular_at - time)^2, which no step size can follow near that time" causality="parameter" variability="fixed">
+      <Real unit="s" start="-1"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="endless_events" valueReference="17" description="test of the importer&apos;s errors: 1 makes every event iteration ask for another one" causality="parameter" variability="fixed">
       <Integer start="0"/>
     </ScalarVariable>
   </ModelVariables>

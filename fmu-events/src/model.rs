@@ -10,6 +10,8 @@
 //! - Apex: a completed integrator step in which `v` turned from positive to not positive asks
 //!   for Event Mode (a step event); Event Mode counts it in `apexes`.
 //! - `max_bounces > 0`: the bounce of that number asks to terminate the simulation.
+//! - Faults for the importer's error tests: `singular_at > 0` adds `1 / (singular_at - t)^2` to
+//!   `der(v)`; `endless_events = 1` asks for another event iteration every time.
 
 use fmi2_export::{EventUpdate, Fmi2Model, ModelError, ModelInfo, ModelResult, VarSpec};
 use serde::{Deserialize, Serialize};
@@ -25,6 +27,8 @@ pub struct Events {
     pub(crate) v_min: f64,
     pub(crate) stair_period: f64,
     pub(crate) max_bounces: i32,
+    pub(crate) singular_at: f64,
+    pub(crate) endless_events: i32,
     /// `[h, v]`.
     pub(crate) x: [f64; 2],
     pub(crate) resting: bool,
@@ -48,7 +52,13 @@ fn err(message: impl Into<String>) -> ModelError {
 
 impl Events {
     pub(crate) fn acceleration(&self) -> f64 {
-        if self.resting { 0.0 } else { -self.g }
+        let a = if self.resting { 0.0 } else { -self.g };
+        if self.singular_at > 0.0 {
+            // Infinite at singular_at itself: the layer refuses to hand that out (fmi2Error).
+            a + 1.0 / (self.singular_at - self.time).powi(2)
+        } else {
+            a
+        }
     }
 
     fn next_stair_time(&self) -> f64 {
@@ -100,6 +110,8 @@ impl Fmi2Model for Events {
             v_min: 0.1,
             stair_period: 0.5,
             max_bounces: 0,
+            singular_at: -1.0,
+            endless_events: 0,
             x: [1.0, 0.0],
             resting: false,
             bounces: 0,
@@ -158,6 +170,18 @@ impl Fmi2Model for Events {
                 self.max_bounces
             )));
         }
+        if !self.singular_at.is_finite() {
+            return Err(err(format!(
+                "singular_at = {}: must be finite",
+                self.singular_at
+            )));
+        }
+        if !matches!(self.endless_events, 0 | 1) {
+            return Err(err(format!(
+                "endless_events = {}: must be 0 or 1",
+                self.endless_events
+            )));
+        }
         self.x = [self.h0, 0.0];
         self.resting = false;
         self.bounces = 0;
@@ -197,7 +221,10 @@ impl Fmi2Model for Events {
     }
 
     fn new_discrete_states(&mut self, time: f64) -> ModelResult<EventUpdate> {
-        let mut update = EventUpdate::default();
+        let mut update = EventUpdate {
+            new_discrete_states_needed: self.endless_events == 1,
+            ..EventUpdate::default()
+        };
         // Time event: every stair step due at this time (the importer may arrive a little late).
         while time >= self.next_stair_time() {
             self.stair += 1;

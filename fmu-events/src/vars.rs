@@ -91,5 +91,11 @@ variables! {
         MaxBounces => VarSpec::integer("max_bounces", PAR).start_int(0)
             .description("at this bounce the FMU asks to terminate the simulation (0: never)")
             => (max_bounces),
+        SingularAt => VarSpec::real("singular_at", PAR).start(-1.0).unit("s")
+            .description("test of the importer's errors: when positive, der(v) gains 1 / (singular_at - time)^2, which no step size can follow near that time")
+            => (singular_at),
+        EndlessEvents => VarSpec::integer("endless_events", PAR).start_int(0)
+            .description("test of the importer's errors: 1 makes every event iteration ask for another one")
+            => (endless_events),
     }
 }
