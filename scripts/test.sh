@@ -18,6 +18,8 @@ echo "== cargo test"
 cargo test --workspace --release
 echo "== pack the FMUs, build the master"
 cargo run --release -q -p fmu-pack -- "$ROOT/target/fmu"
+# The test-only Model Exchange FMU (tests/test_model_exchange.py), apart from the shipped FMUs.
+cargo run --release -q -p fmu-pack -- --only events "$ROOT/target/fmu-test"
 cargo build --release -q -p master
 cargo build --release -q -p it2-fuzzy --example fis_batch
 echo "== leak check (valgrind): release libraries, then the packed FMUs"
@@ -26,4 +28,4 @@ scripts/leaks.sh --packed 1000
 echo "== fuzz (AddressSanitizer, ${FUZZ_SECONDS:=20} s per target)"
 scripts/fuzz.sh --jobs 2 "$FUZZ_SECONDS"
 echo "== pytest (fmpy)"
-FMU_DIR="$ROOT/target/fmu" MASTER_BIN="$ROOT/target/release/master" FIS_BATCH_BIN="$ROOT/target/release/examples/fis_batch" .venv/bin/python -m pytest tests -q -p no:cacheprovider
+FMU_DIR="$ROOT/target/fmu" FMU_TEST_DIR="$ROOT/target/fmu-test" MASTER_BIN="$ROOT/target/release/master" FIS_BATCH_BIN="$ROOT/target/release/examples/fis_batch" .venv/bin/python -m pytest tests -q -p no:cacheprovider

@@ -271,6 +271,11 @@ impl System {
         })
     }
 
+    /// Whether FMU `i` (in the system's order) offers `interface`.
+    pub fn offers(&self, i: usize, interface: crate::system::Interface) -> bool {
+        self.fmus[i].offers(interface)
+    }
+
     /// Per FMU (in the system's order), how it is run: its interface and solver.
     pub fn integration(&self) -> &[Integration] {
         &self.integration
@@ -489,6 +494,11 @@ impl Runner {
             ints: vec![0; widest],
             fresh: true,
         })
+    }
+
+    /// The Model Exchange events handled in the last run, over all FMUs.
+    pub fn events(&self) -> u64 {
+        self.slaves.iter().filter_map(Slave::events).sum()
     }
 
     /// The system.

@@ -533,6 +533,10 @@ pub fn build_and_pack(fmus: &[FmuCrate], out_dir: &Path) -> Result<Vec<PathBuf>,
     Ok(packed.into_iter().map(|(p, _)| p).collect())
 }
 
+/// The test-only FMUs (modelIdentifier, crate): packed only on request
+/// (`fmu-pack --only events`, [`build_and_pack_one`]), never with the project's FMUs.
+pub const TEST_FMUS: &[(&str, &str)] = &[("faulty", "fmu-faulty"), ("events", "fmu-events")];
+
 /// Builds and packs one FMU crate that is not in [`FMUS`] (a test-only FMU such as
 /// `fmu-faulty`) into `out_dir`, without a cross-check folder. Returns the .fmu path.
 pub fn build_and_pack_one(

@@ -1,6 +1,7 @@
 //! `fmu-pack [--only MODEL_IDENTIFIER|fis] [OUT_DIR]`: builds the FMU crates in release and
 //! writes `<modelIdentifier>.fmu` for each into OUT_DIR (default: `target/fmu`), then the FIS
 //! FMU library and the example FIS FMUs (`fis_paper_it2.fmu`, ...; `--only fis`: just those).
+//! `--only faulty` or `--only events` packs that test-only FMU alone.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -9,7 +10,7 @@ fn usage() -> String {
     format!(
         "usage: fmu-pack [--only MODEL_IDENTIFIER|fis] [OUT_DIR]\n\nBuilds the FMU crates in release \
          and writes <modelIdentifier>.fmu into OUT_DIR (default {}), then the FIS FMU library and \
-         the example FIS FMUs (--only fis: just those).\nFMUs: {}",
+         the example FIS FMUs (--only fis: just those; --only faulty, --only events: that test-only FMU).\nFMUs: {}",
         fmu_pack::default_fmu_dir().display(),
         fmu_pack::FMUS
             .iter()
@@ -44,6 +45,15 @@ fn main() -> ExitCode {
         } else {
             fmu_pack::build_fis().and_then(|_| fmu_pack::pack_fis_examples(&out_dir))
         };
+        cosim::unpack::remove_this_process_folder();
+        return report(result);
+    }
+    if let Some(&(id, package)) = fmu_pack::TEST_FMUS
+        .iter()
+        .find(|(id, _)| only.as_deref() == Some(*id))
+    {
+        // A test-only FMU (never packed with the project's FMUs, no cross-check folder).
+        let result = fmu_pack::build_and_pack_one(id, package, &out_dir).map(|p| vec![p]);
         cosim::unpack::remove_this_process_folder();
         return report(result);
     }

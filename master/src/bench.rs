@@ -63,6 +63,82 @@ pub fn closed_loop(system: Arc<System>, repeats: usize) -> Result<LoopBench> {
     })
 }
 
+/// The cost of one run of a system in each way its FMUs can be run: as given, every FMU that
+/// offers Co-Simulation as Co-Simulation, and every FMU that offers Model Exchange as Model
+/// Exchange with each solver (docs/model-exchange.md 7). Returns (label, median wall time of
+/// one run in s, events handled in the last run) per variant, the variants interleaved.
+pub fn interfaces(
+    config: &cosim::system::SystemConfig,
+    repeats: usize,
+) -> Result<Vec<(String, f64, u64)>> {
+    use cosim::system::{Interface, Solver};
+    let given = Arc::new(System::new(config.clone())?);
+    let offers = |i: usize, what: Interface| given.offers(i, what);
+    let n = config.fmu.len();
+    let mut variants: Vec<(String, cosim::system::SystemConfig)> =
+        vec![("as given".to_string(), config.clone())];
+    if (0..n).any(|i| offers(i, Interface::ModelExchange)) {
+        let mut cs = config.clone();
+        for (i, f) in cs.fmu.iter_mut().enumerate() {
+            if offers(i, Interface::CoSimulation) {
+                *f = cosim::system::FmuConfig {
+                    interface: Some(Interface::CoSimulation),
+                    solver: None,
+                    rtol: None,
+                    atol: None,
+                    h_max: None,
+                    ..f.clone()
+                };
+            }
+        }
+        variants.push(("Co-Simulation".to_string(), cs));
+        for (label, solver, rtol, h_max) in [
+            ("ME rk4, h_max 1 ms", Solver::Rk4, None, Some(1e-3)),
+            ("ME euler, h_max 0.1 ms", Solver::Euler, None, Some(1e-4)),
+            ("ME tsit45, rtol 1e-8 (default)", Solver::Tsit45, None, None),
+            ("ME tsit45, rtol 1e-10", Solver::Tsit45, Some(1e-10), None),
+        ] {
+            let mut me = config.clone();
+            for (i, f) in me.fmu.iter_mut().enumerate() {
+                if offers(i, Interface::ModelExchange) {
+                    f.interface = Some(Interface::ModelExchange);
+                    f.solver = Some(solver);
+                    f.rtol = rtol;
+                    f.atol = rtol;
+                    f.h_max = h_max;
+                }
+            }
+            variants.push((label.to_string(), me));
+        }
+    }
+    let mut runners = variants
+        .into_iter()
+        .map(|(label, c)| Ok((label, Runner::new(Arc::new(System::new(c)?))?)))
+        .collect::<Result<Vec<_>>>()?;
+    let mut times = vec![Vec::new(); runners.len()];
+    let mut events = vec![0; runners.len()];
+    for rep in 0..=repeats {
+        for (j, (_, runner)) in runners.iter_mut().enumerate() {
+            let t = Instant::now();
+            let run = runner.run(&[], &mut |_, _| StepControl::Continue);
+            let dt = t.elapsed().as_secs_f64();
+            if let Some(e) = run.error {
+                return Err(e);
+            }
+            events[j] = runner.events();
+            if rep > 0 {
+                times[j].push(dt);
+            }
+        }
+    }
+    Ok(runners
+        .into_iter()
+        .zip(times)
+        .zip(events)
+        .map(|(((label, _), t), e)| (label, median(t), e))
+        .collect())
+}
+
 /// Tuning throughput: the same batch of random candidates (the bounds of docs/model.md 3.4, seeded) evaluated on
 /// 1 and 2 threads, and with and without the f1 early stop.
 #[derive(Clone, Debug, serde::Serialize)]

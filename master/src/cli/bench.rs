@@ -64,6 +64,19 @@ pub fn bench_tuning(args: &SystemArgs, candidates: usize) -> Result<bool> {
 
 pub fn bench(args: &SystemArgs, repeats: usize) -> Result<bool> {
     let config = load_system(args)?;
+    if args.system.is_some() {
+        // The system's cost in each interface and solver (docs/model-exchange.md 7).
+        let variants = master::bench::interfaces(&config, repeats.clamp(1, 7))?;
+        let base = variants[0].1;
+        say!("one run of the system ({} steps), median wall time:", config.n_steps());
+        for (label, t, events) in &variants {
+            say!(
+                "  {label:<32} {:>9.3} ms  ({:.2} x as given; {events} ME events)",
+                t * 1e3,
+                t / base
+            );
+        }
+    }
     let system_size = config.fmu.len();
     let system = Arc::new(System::new(config)?);
     let b = master::bench::closed_loop(system, repeats.max(1))?;
