@@ -246,9 +246,23 @@ pub enum WireError {
     FmuCall(String, String, String, u64, Vec<String>),
     /// `Error::Config`.
     Config(String, String),
+    /// `Error::Solver`: fmu, call, time, message.
+    Solver(String, String, u64, String),
 }
 
-const CALLS: [&str; 10] = [
+const CALLS: [&str; 22] = [
+    "fmi2GetBoolean",
+    "fmi2GetInteger",
+    "fmi2SetString",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
     "fmi2SetupExperiment",
     "fmi2EnterInitializationMode",
     "fmi2ExitInitializationMode",
@@ -286,6 +300,17 @@ impl WireError {
                 messages.clone(),
             ),
             Error::Config { origin, message } => WireError::Config(origin.clone(), message.clone()),
+            Error::Solver {
+                fmu,
+                call,
+                time,
+                message,
+            } => WireError::Solver(
+                fmu.clone(),
+                call.to_string(),
+                time.to_bits(),
+                message.clone(),
+            ),
         }
     }
 
@@ -315,6 +340,15 @@ impl WireError {
                 }
             }
             WireError::Config(origin, message) => Error::Config { origin, message },
+            WireError::Solver(fmu, call, time, message) => match CALLS.iter().find(|c| **c == call) {
+                Some(call) => Error::Solver {
+                    fmu,
+                    call,
+                    time: f64::from_bits(time),
+                    message,
+                },
+                None => Error::config(format!("FMU \"{fmu}\""), message),
+            },
         }
     }
 }

@@ -296,9 +296,36 @@ fn the_paper_loop_with_the_plant_as_model_exchange_equals_the_co_simulation_loop
     ));
     assert!(tsit.complete, "{:?}", tsit.error);
     let d_tsit = largest_difference(&cs, &tsit);
-    println!("ME rk4 vs CS: {d_rk4:e} rad; ME tsit45 rtol 1e-10 vs CS: {d_tsit:e} rad");
+    // The converged reference: rk4 at a tenth of the step, and tsit45 ten times tighter.
+    let fine = run(paper_loop(
+        &dir,
+        "interface = \"model-exchange\"\nsolver = \"rk4\"\nh_max = 0.0001",
+    ));
+    assert!(fine.complete, "{:?}", fine.error);
+    let tight = run(paper_loop(
+        &dir,
+        "interface = \"model-exchange\"\nrtol = 1e-12\natol = 1e-12",
+    ));
+    assert!(tight.complete, "{:?}", tight.error);
+    let (d_fine_cs, d_fine_tsit, d_tight_tsit) = (
+        largest_difference(&cs, &fine),
+        largest_difference(&fine, &tsit),
+        largest_difference(&tight, &tsit),
+    );
+    println!(
+        "ME rk4 vs CS: {d_rk4:e} rad; ME tsit45 rtol 1e-10 vs CS: {d_tsit:e} rad; \
+         rk4 h_max 0.1 ms vs CS: {d_fine_cs:e}; vs tsit45 rtol 1e-10: {d_fine_tsit:e}; \
+         tsit45 rtol 1e-12 vs 1e-10: {d_tight_tsit:e}"
+    );
+    // rk4 at the plant's own h_max is the Co-Simulation loop, to the bit.
     assert!(d_rk4 <= 1e-12, "rk4: {d_rk4:e} rad");
-    assert!(d_tsit <= 1e-7, "tsit45: {d_tsit:e} rad");
-    // Not trivially equal: the adaptive solver is another method.
+    // The adaptive solver converges: at rtol 1e-10 it is within 1e-9 rad of rk4 at a tenth
+    // of the step and of itself at rtol 1e-12.
+    assert!(d_fine_tsit <= 1e-9, "tsit45 vs rk4 at 0.1 ms: {d_fine_tsit:e} rad");
+    assert!(d_tight_tsit <= 1e-9, "tsit45 1e-10 vs 1e-12: {d_tight_tsit:e} rad");
+    // What separates it from the Co-Simulation loop is that loop's own RK4 truncation error at
+    // 1 ms (about 2.8e-7 rad in the closed loop, docs/model-exchange.md 6), not the solver.
+    assert!(d_tsit <= 1e-6, "tsit45: {d_tsit:e} rad");
+    assert!((d_tsit - d_fine_cs).abs() <= 1e-9);
     assert!(d_tsit > 0.0);
 }
