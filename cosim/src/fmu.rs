@@ -257,10 +257,7 @@ impl FmuArchive {
                 if !self.co_simulation {
                     return Err(Error::Fmu {
                         path: self.path.clone(),
-                        message: format!(
-                            "FMU \"{}\" does not offer Co-Simulation",
-                            self.name
-                        ),
+                        message: format!("FMU \"{}\" does not offer Co-Simulation", self.name),
                     });
                 }
                 Inner::Cs(
@@ -445,13 +442,20 @@ impl Slave {
     /// the step and asks to end the simulation (fmi2Discard with fmi2Terminated true, FMI 2.0
     /// section 4.2.3), an error otherwise.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<bool> {
+        self.do_step_until(t, h, t + h)
+    }
+
+    /// [`Slave::do_step`] where the next communication point is `t_next` (the runner's
+    /// `t0 + (k + 1) h`, which may differ from `t + h` in the last bit): a Model Exchange FMU
+    /// is integrated to exactly `t_next`, so that a time event on the grid shows in its row.
+    pub fn do_step_until(&mut self, t: f64, h: f64, t_next: f64) -> Result<bool> {
         self.time = t;
         let instance = match &mut self.inner {
             Inner::Cs(i) => i,
             Inner::Me(m) => {
-                let ended = m.do_step(t, h)?;
+                let ended = m.do_step(t, h, t_next)?;
                 if !ended {
-                    self.time = t + h;
+                    self.time = t_next;
                 }
                 return Ok(ended);
             }

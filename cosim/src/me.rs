@@ -176,7 +176,10 @@ impl MeFmu {
 
 /// Whether any indicator is in another domain (`z > 0` against `z <= 0`) than its reference.
 fn crossed(reference: &[f64], z: &[f64]) -> bool {
-    reference.iter().zip(z).any(|(a, b)| (*a > 0.0) != (*b > 0.0))
+    reference
+        .iter()
+        .zip(z)
+        .any(|(a, b)| (*a > 0.0) != (*b > 0.0))
 }
 
 /// A Model Exchange instance and its integrator.
@@ -301,9 +304,9 @@ impl MeSlave {
         self.event_iteration(t)
     }
 
-    /// Integrates from `t` by `h`: `Ok(true)` when the FMU asked to terminate.
-    pub(crate) fn do_step(&mut self, t: f64, h: f64) -> Result<bool> {
-        let t_end = t + h;
+    /// Integrates from `t` by `h` to the next communication point `t_end` (`t + h` up to
+    /// rounding): `Ok(true)` when the FMU asked to terminate.
+    pub(crate) fn do_step(&mut self, t: f64, h: f64, t_end: f64) -> Result<bool> {
         // Inputs were set at t: an indicator they moved to another domain is an event at t.
         if self.fmu.nz > 0 {
             let x = std::mem::take(&mut self.x);
@@ -545,12 +548,15 @@ impl MeSlave {
             builder.root(root, nz.max(1)).build()
         };
         let solver_failed = |message: String, t: f64, failure: &RefCell<Option<Error>>| {
-            failure.borrow_mut().take().unwrap_or_else(|| Error::Solver {
-                fmu: fmu.borrow().fmu.clone(),
-                call: "fmi2GetDerivatives",
-                time: t,
-                message,
-            })
+            failure
+                .borrow_mut()
+                .take()
+                .unwrap_or_else(|| Error::Solver {
+                    fmu: fmu.borrow().fmu.clone(),
+                    call: "fmi2GetDerivatives",
+                    time: t,
+                    message,
+                })
         };
         let mut problem =
             built.map_err(|e| solver_failed(format!("tsit45 set-up failed: {e}"), ta, &failure))?;

@@ -691,12 +691,13 @@ impl Runner {
             row[0] = t;
             self.record_at_tk(&sys, &mut row);
             if k < n && result.terminated_by.is_none() {
+                let t_next = t0 + (k + 1) as f64 * h;
                 let mut ended = None;
                 match sys.config.algorithm {
                     Algorithm::GaussSeidel => {
                         for i in 0..n_fmus {
                             self.set_inputs(&sys, i)?;
-                            if self.slaves[i].do_step(t, h)? {
+                            if self.slaves[i].do_step_until(t, h, t_next)? {
                                 ended = Some(i);
                                 break;
                             }
@@ -711,7 +712,7 @@ impl Runner {
                             self.set_inputs(&sys, i)?;
                         }
                         for i in 0..n_fmus {
-                            if ended.is_none() && self.slaves[i].do_step(t, h)? {
+                            if ended.is_none() && self.slaves[i].do_step_until(t, h, t_next)? {
                                 ended = Some(i);
                             }
                         }

@@ -582,7 +582,8 @@ pub fn export(config: &SystemConfig, out: &Path) -> Result<Exported> {
             match f.interface {
                 None => "",
                 Some(crate::system::Interface::CoSimulation) => " implementation=\"CoSimulation\"",
-                Some(crate::system::Interface::ModelExchange) => " implementation=\"ModelExchange\"",
+                Some(crate::system::Interface::ModelExchange) =>
+                    " implementation=\"ModelExchange\"",
             }
         ));
         if !connectors[fi].is_empty() {
@@ -1306,19 +1307,17 @@ fn import_component(label: &str, base_dir: &Path, e: &Node) -> Result<ImportedCo
             ("h_max", &mut config.h_max),
         ] {
             if let Some(text) = c.attr(key) {
-                *slot = Some(text.trim().parse::<f64>().map_err(|_| {
-                    bad(format!("{owner}: {key} = \"{text}\" is not a number"))
-                })?);
+                *slot =
+                    Some(text.trim().parse::<f64>().map_err(|_| {
+                        bad(format!("{owner}: {key} = \"{text}\" is not a number"))
+                    })?);
             }
         }
     }
     config
         .check_integration()
         .map_err(|why| bad(format!("{owner}: {why}")))?;
-    Ok(ImportedComponent {
-        config,
-        connectors,
-    })
+    Ok(ImportedComponent { config, connectors })
 }
 
 #[cfg(test)]

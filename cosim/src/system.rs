@@ -154,7 +154,11 @@ impl FmuConfig {
     /// Checks the Model Exchange settings: positive finite numbers, and none of them for an FMU
     /// run as Co-Simulation; `Err` names the key.
     pub fn check_integration(&self) -> std::result::Result<(), String> {
-        for (key, value) in [("rtol", self.rtol), ("atol", self.atol), ("h_max", self.h_max)] {
+        for (key, value) in [
+            ("rtol", self.rtol),
+            ("atol", self.atol),
+            ("h_max", self.h_max),
+        ] {
             if let Some(x) = value
                 && !(x.is_finite() && x > 0.0)
             {

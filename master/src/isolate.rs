@@ -340,7 +340,8 @@ impl WireError {
                 }
             }
             WireError::Config(origin, message) => Error::Config { origin, message },
-            WireError::Solver(fmu, call, time, message) => match CALLS.iter().find(|c| **c == call) {
+            WireError::Solver(fmu, call, time, message) => match CALLS.iter().find(|c| **c == call)
+            {
                 Some(call) => Error::Solver {
                     fmu,
                     call,

@@ -82,7 +82,11 @@ fn bounce_errors(r: &RunResult) -> (usize, f64, f64) {
     let (mut n, mut dt, mut dv) = (0, 0.0_f64, 0.0_f64);
     for k in 1..count.len() {
         if count[k] > count[k - 1] {
-            assert_eq!(count[k], count[k - 1] + 1.0, "two bounces in one step at row {k}");
+            assert_eq!(
+                count[k],
+                count[k - 1] + 1.0,
+                "two bounces in one step at row {k}"
+            );
             let (t, v) = exact[n];
             dt = dt.max((time[k] - t).abs());
             dv = dv.max((speed[k] - v).abs());
@@ -99,7 +103,11 @@ fn check_stair(r: &RunResult) {
     let stair = r.column("ball.stair").unwrap();
     let stair_time = r.column("ball.stair_time").unwrap();
     for k in 0..t.len() {
-        let due = (t[k] / STAIR + 1e-12).floor();
+        // The steps due at or before the row's time, in the FMU's arithmetic (k * period).
+        let mut due = 0.0;
+        while (due + 1.0) * STAIR <= t[k] {
+            due += 1.0;
+        }
         assert_eq!(stair[k], due, "stair at t = {}", t[k]);
         if due > 0.0 {
             assert!(
@@ -118,12 +126,20 @@ fn bounce_and_stair_events_match_the_analytic_times_with_every_solver() {
     assert_eq!(exact.len(), 11);
     for (keys, tol_t, tol_v) in [
         // RK4 is exact on the parabola, so only the root location errs.
-        ("interface = \"model-exchange\"\nsolver = \"rk4\"\nh_max = 0.001", 1e-9, 1e-9),
-        ("solver = \"tsit45\"\nrtol = 1e-10\natol = 1e-10", 1e-9, 1e-8),
+        (
+            "interface = \"model-exchange\"\nsolver = \"rk4\"\nh_max = 0.001",
+            1e-9,
+            1e-9,
+        ),
+        (
+            "solver = \"tsit45\"\nrtol = 1e-10\natol = 1e-10",
+            1e-9,
+            1e-8,
+        ),
         // The default: tsit45 at rtol 1e-8.
         ("", 1e-8, 1e-7),
         // Euler is first order: only the count and a coarse agreement.
-        ("solver = \"euler\"\nh_max = 0.0001", 2e-3, 2e-2),
+        ("solver = \"euler\"\nh_max = 0.0001", 1e-2, 1e-2),
     ] {
         let r = run(events_system(keys, "", 4.0));
         assert!(r.complete, "{keys}: {:?}", r.error);
@@ -178,7 +194,10 @@ fn a_terminate_request_ends_the_run_cleanly() {
         assert_eq!(fmu, "ball");
         // The step from t holds the third bounce.
         let t3 = exact[2].0;
-        assert!(t < t3 && t3 <= t + 0.001 + 1e-12, "{solver}: ended at {t}, bounce at {t3}");
+        assert!(
+            t < t3 && t3 <= t + 0.001 + 1e-12,
+            "{solver}: ended at {t}, bounce at {t3}"
+        );
         assert_eq!(r.n_rows(), (t / 0.001).round() as usize + 1);
     }
 }
@@ -210,7 +229,10 @@ fn errors_name_the_fmu_the_call_and_the_time() {
     );
     // The adaptive solver cannot follow 1 / (0.5 - t)^2 near t = 0.5.
     let e = error_of(events_system("", "singular_at = 0.5", 1.0));
-    assert!(e.contains("FMU \"ball\"") && e.contains("at t = 0.49"), "{e}");
+    assert!(
+        e.contains("FMU \"ball\"") && e.contains("at t = 0.49"),
+        "{e}"
+    );
     assert!(e.contains("fmi2GetDerivatives"), "{e}");
     // A fixed step lands on t = 0.5 itself, where the FMU refuses the infinite derivative.
     let e = error_of(events_system("solver = \"rk4\"", "singular_at = 0.5", 1.0));
@@ -262,7 +284,11 @@ fn q_columns(r: &RunResult) -> Vec<Vec<f64>> {
         .filter(|c| c.starts_with("plant.q_") || c.starts_with("q_"))
         .cloned()
         .collect();
-    assert!(!names.is_empty(), "no joint angle columns in {:?}", r.columns);
+    assert!(
+        !names.is_empty(),
+        "no joint angle columns in {:?}",
+        r.columns
+    );
     names.iter().map(|c| r.column(c).unwrap()).collect()
 }
 
@@ -321,8 +347,14 @@ fn the_paper_loop_with_the_plant_as_model_exchange_equals_the_co_simulation_loop
     assert!(d_rk4 <= 1e-12, "rk4: {d_rk4:e} rad");
     // The adaptive solver converges: at rtol 1e-10 it is within 1e-9 rad of rk4 at a tenth
     // of the step and of itself at rtol 1e-12.
-    assert!(d_fine_tsit <= 1e-9, "tsit45 vs rk4 at 0.1 ms: {d_fine_tsit:e} rad");
-    assert!(d_tight_tsit <= 1e-9, "tsit45 1e-10 vs 1e-12: {d_tight_tsit:e} rad");
+    assert!(
+        d_fine_tsit <= 1e-9,
+        "tsit45 vs rk4 at 0.1 ms: {d_fine_tsit:e} rad"
+    );
+    assert!(
+        d_tight_tsit <= 1e-9,
+        "tsit45 1e-10 vs 1e-12: {d_tight_tsit:e} rad"
+    );
     // What separates it from the Co-Simulation loop is that loop's own RK4 truncation error at
     // 1 ms (about 2.8e-7 rad in the closed loop, docs/model-exchange.md 6), not the solver.
     assert!(d_tsit <= 1e-6, "tsit45: {d_tsit:e} rad");

@@ -68,7 +68,10 @@ pub fn bench(args: &SystemArgs, repeats: usize) -> Result<bool> {
         // The system's cost in each interface and solver (docs/model-exchange.md 7).
         let variants = master::bench::interfaces(&config, repeats.clamp(1, 7))?;
         let base = variants[0].1;
-        say!("one run of the system ({} steps), median wall time:", config.n_steps());
+        say!(
+            "one run of the system ({} steps), median wall time:",
+            config.n_steps()
+        );
         for (label, t, events) in &variants {
             say!(
                 "  {label:<32} {:>9.3} ms  ({:.2} x as given; {events} ME events)",
