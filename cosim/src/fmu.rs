@@ -260,11 +260,11 @@ impl FmuArchive {
                         message: format!("FMU \"{}\" does not offer Co-Simulation", self.name),
                     });
                 }
-                Inner::Cs(
+                Inner::Cs(Box::new(
                     self.import
                         .instantiate_cs(&instance_name, false, false)
                         .map_err(failed)?,
-                )
+                ))
             }
             Integration::ModelExchange(settings) => {
                 let instance = self
@@ -300,7 +300,7 @@ pub struct Slave {
 
 /// The instance behind a [`Slave`].
 enum Inner {
-    Cs(InstanceCS),
+    Cs(Box<InstanceCS>),
     Me(Box<MeSlave>),
 }
 

@@ -379,6 +379,8 @@ impl MeSlave {
     }
 
     /// One fixed step of `dt` from `(t0, x_prev)` into `x`.
+    // Indexed loops: the element-wise arithmetic is written out in the plant's order.
+    #[allow(clippy::needless_range_loop)]
     fn fixed_step(&mut self, t0: f64, dt: f64) -> Result<()> {
         let n = self.x.len();
         let [k1, k2, k3, k4] = &mut self.k;
