@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use cosim::runner::{ParamValue, Runner, StepControl, System};
-use cosim::system::{Origin, SystemConfig};
+use cosim::system::{Interface, Origin, SystemConfig};
 
 fn paper_with(edit: impl FnOnce(&mut SystemConfig)) -> SystemConfig {
     let mut c = master::paper_system::paper(&common::fmu_dir());
@@ -95,15 +95,34 @@ fn missing_corrupt_and_wrong_fmus_are_refused_naming_the_file() {
         "{e}"
     );
 
-    let me_only = dir.join("me_only.fmu");
-    edited_fmu(&plant, &me_only, |x| {
-        let start = x.find("<CoSimulation").unwrap();
+    // Without an element: an FMU that offers only Model Exchange runs as Model Exchange by
+    // default (docs/model-exchange.md 1); asking it for Co-Simulation is refused naming the
+    // file; an FMU that offers neither is refused when loaded.
+    let without = |x: &str, element: &str| {
+        let start = x.find(element).unwrap();
         let end = start + x[start..].find("/>").unwrap() + 2;
         format!("{}{}", &x[..start], &x[end..])
-    });
-    let e = error_of(with_plant_at(me_only));
+    };
+    let me_only = dir.join("me_only.fmu");
+    edited_fmu(&plant, &me_only, |x| without(&x, "<CoSimulation"));
+    System::new(with_plant_at(me_only.clone()))
+        .expect("a plant that offers only Model Exchange runs as Model Exchange");
+    let e = error_of(paper_with(|c| {
+        c.fmu[1].path = me_only;
+        c.fmu[1].interface = Some(Interface::CoSimulation);
+    }));
     assert!(
-        e.contains("me_only.fmu") && e.contains("does not offer Co-Simulation"),
+        e.contains("me_only.fmu")
+            && e.contains("interface = \"co-simulation\" was asked for, but the FMU does not offer it"),
+        "{e}"
+    );
+    let neither = dir.join("neither.fmu");
+    edited_fmu(&plant, &neither, |x| {
+        without(&without(&x, "<CoSimulation"), "<ModelExchange")
+    });
+    let e = error_of(with_plant_at(neither));
+    assert!(
+        e.contains("neither.fmu") && e.contains("offers neither Co-Simulation nor Model Exchange"),
         "{e}"
     );
 }
