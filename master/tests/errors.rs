@@ -113,7 +113,9 @@ fn missing_corrupt_and_wrong_fmus_are_refused_naming_the_file() {
     }));
     assert!(
         e.contains("me_only.fmu")
-            && e.contains("interface = \"co-simulation\" was asked for, but the FMU does not offer it"),
+            && e.contains(
+                "interface = \"co-simulation\" was asked for, but the FMU does not offer it"
+            ),
         "{e}"
     );
     let neither = dir.join("neither.fmu");
