@@ -2,7 +2,8 @@
 # Leak and memory-error check of the FMUs' shared libraries: builds them and the driver
 # fmi2-leak-check (fmi2-calls), which dlopens each library like an importer and runs CYCLES
 # instance life cycles (instantiate, set up, initialize, steps, get/set FMU state,
-# serialize/deserialize, terminate, free; Co-Simulation for all, Model Exchange for the plant)
+# serialize/deserialize, terminate, free; Co-Simulation for all, Model Exchange for the plant
+# and the test-only events FMU)
 # plus a few thousand seeded random calls, under valgrind. Fails on any definitely or
 # indirectly lost byte and on any invalid access.
 #
@@ -25,6 +26,12 @@ for arg in "$@"; do
     esac
 done
 FMUS=(it2flc_controller delta_robot delta_trajectory)
+# The test-only Model Exchange FMU with events (fmu-events, docs/model-exchange.md 6): the only
+# one whose event indicators, event iteration and step events go through the export layer's
+# Model Exchange calls. Not shipped, so checked as a release library only.
+if [ "$PACKED" = 0 ]; then
+    FMUS+=(events)
+fi
 # The FIS FMUs (fmu-fis) read their .fis file from the archive's resources/ folder, so they are
 # checked from their packed archives only (the driver extracts resources/ and passes its URI).
 if [ "$PACKED" = 1 ]; then
@@ -45,7 +52,7 @@ if ! command -v valgrind >/dev/null 2>&1; then
 fi
 
 echo "== leaks: build the FMU libraries and the driver (release)"
-cargo build --release -q -p fmu-controller -p fmu-plant -p fmu-trajectory
+cargo build --release -q -p fmu-controller -p fmu-plant -p fmu-trajectory -p fmu-events
 cargo build --release -q -p fmi2-calls --bin fmi2-leak-check
 if [ "$PACKED" = 1 ]; then
     scripts/setup.sh
