@@ -23,7 +23,7 @@
 use std::sync::Arc;
 
 use crate::error::{Error, Result};
-use crate::fmu::{FmuArchive, Slave, VarInfo, VarType};
+use crate::fmu::{FmuArchive, Integration, Slave, VarInfo, VarType};
 use crate::system::{Algorithm, SystemConfig};
 
 /// Where a value comes from: output slot `slot` of FMU `fmu`.
@@ -58,6 +58,8 @@ pub struct ParamHandle {
 pub struct System {
     config: SystemConfig,
     fmus: Vec<Arc<FmuArchive>>,
+    /// Per FMU, its interface and solver.
+    integration: Vec<Integration>,
     sampled: Vec<bool>,
     parameters: Vec<Vec<(ParamHandle, ParamValue)>>,
     /// String parameters: per FMU, (value reference, text).
@@ -93,8 +95,11 @@ impl System {
         let origin = config.origin.label.clone();
         let bad = |m: String| Error::config(&origin, m);
         let mut fmus = Vec::new();
+        let mut integration = Vec::new();
         for f in &config.fmu {
-            fmus.push(Arc::new(FmuArchive::load(&f.name, &config.fmu_path(f))?));
+            let archive = FmuArchive::load(&f.name, &config.fmu_path(f))?;
+            integration.push(archive.integration(f)?);
+            fmus.push(Arc::new(archive));
         }
         let index_of = |name: &str| config.fmu.iter().position(|f| f.name == name);
         // Sources are numbered per FMU and type while the system is read; once every source
@@ -253,6 +258,7 @@ impl System {
         Ok(System {
             config,
             fmus,
+            integration,
             sampled,
             parameters,
             string_parameters,
@@ -265,7 +271,17 @@ impl System {
         })
     }
 
-    /// The configuration.
+    /// Whether FMU `i` (in the system's order) offers `interface`.
+    pub fn offers(&self, i: usize, interface: crate::system::Interface) -> bool {
+        self.fmus[i].offers(interface)
+    }
+
+    /// Per FMU (in the system's order), how it is run: its interface and solver.
+    pub fn integration(&self) -> &[Integration] {
+        &self.integration
+    }
+
+    /// The system description.
     pub fn config(&self) -> &SystemConfig {
         &self.config
     }
@@ -445,7 +461,8 @@ impl Runner {
         let slaves = system
             .fmus
             .iter()
-            .map(|f| f.instantiate())
+            .zip(&system.integration)
+            .map(|(f, how)| f.instantiate_as(*how))
             .collect::<Result<Vec<_>>>()?;
         let values = system
             .reads
@@ -477,6 +494,11 @@ impl Runner {
             ints: vec![0; widest],
             fresh: true,
         })
+    }
+
+    /// The Model Exchange events handled in the last run, over all FMUs.
+    pub fn events(&self) -> u64 {
+        self.slaves.iter().filter_map(Slave::events).sum()
     }
 
     /// The system.
@@ -648,8 +670,16 @@ impl Runner {
                 self.set_inputs(&sys, i)?;
             }
         }
-        for s in &mut self.slaves {
-            s.exit_initialization_mode()?;
+        // A Model Exchange FMU may ask to terminate in its initial event iteration: the run
+        // then ends with the row at t0.
+        let mut ended_at_start = None;
+        for (i, s) in self.slaves.iter_mut().enumerate() {
+            if s.exit_initialization_mode()? && ended_at_start.is_none() {
+                ended_at_start = Some(i);
+            }
+        }
+        if let Some(i) = ended_at_start {
+            result.terminated_by = Some((sys.config.fmu[i].name.clone(), t0));
         }
         for i in 0..n_fmus {
             self.read(&sys, i)?;
@@ -660,13 +690,14 @@ impl Runner {
             let t = t0 + k as f64 * h;
             row[0] = t;
             self.record_at_tk(&sys, &mut row);
-            if k < n {
+            if k < n && result.terminated_by.is_none() {
+                let t_next = t0 + (k + 1) as f64 * h;
                 let mut ended = None;
                 match sys.config.algorithm {
                     Algorithm::GaussSeidel => {
                         for i in 0..n_fmus {
                             self.set_inputs(&sys, i)?;
-                            if self.slaves[i].do_step(t, h)? {
+                            if self.slaves[i].do_step_until(t, h, t_next)? {
                                 ended = Some(i);
                                 break;
                             }
@@ -681,7 +712,7 @@ impl Runner {
                             self.set_inputs(&sys, i)?;
                         }
                         for i in 0..n_fmus {
-                            if ended.is_none() && self.slaves[i].do_step(t, h)? {
+                            if ended.is_none() && self.slaves[i].do_step_until(t, h, t_next)? {
                                 ended = Some(i);
                             }
                         }
