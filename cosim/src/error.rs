@@ -97,3 +97,29 @@ pub fn short(x: f64) -> String {
         format!("{x}")
     }
 }
+
+fn status_name(e: &fmi::fmi2::Fmi2Error) -> &'static str {
+    match e {
+        fmi::fmi2::Fmi2Error::Discard => "fmi2Discard",
+        fmi::fmi2::Fmi2Error::Error => "fmi2Error",
+        fmi::fmi2::Fmi2Error::Fatal => "fmi2Fatal",
+        _ => "an unexpected status",
+    }
+}
+
+/// The error of an FMI call that returned `e`, with what the instance logged.
+pub(crate) fn call_error(
+    fmu: &str,
+    instance_name: &str,
+    call: &'static str,
+    e: &fmi::fmi2::Fmi2Error,
+    time: f64,
+) -> Error {
+    Error::FmuCall {
+        fmu: fmu.to_string(),
+        call,
+        status: status_name(e),
+        time,
+        messages: crate::logcapture::take(instance_name),
+    }
+}

@@ -323,37 +323,11 @@ impl Drop for Slave {
     }
 }
 
-fn status_name(e: &Fmi2Error) -> &'static str {
-    match e {
-        Fmi2Error::Discard => "fmi2Discard",
-        Fmi2Error::Error => "fmi2Error",
-        Fmi2Error::Fatal => "fmi2Fatal",
-        _ => "an unexpected status",
-    }
-}
-
-/// The error of an FMI call that returned `e`, with what the instance logged.
-pub(crate) fn call_error(
-    fmu: &str,
-    instance_name: &str,
-    call: &'static str,
-    e: &Fmi2Error,
-    time: f64,
-) -> Error {
-    Error::FmuCall {
-        fmu: fmu.to_string(),
-        call,
-        status: status_name(e),
-        time,
-        messages: logcapture::take(instance_name),
-    }
-}
-
 impl Slave {
     fn check(&self, call: &'static str, r: std::result::Result<Fmi2Res, Fmi2Error>) -> Result<()> {
         match r {
             Ok(_) => Ok(()),
-            Err(e) => Err(call_error(
+            Err(e) => Err(crate::error::call_error(
                 &self.fmu,
                 &self.instance_name,
                 call,

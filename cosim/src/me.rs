@@ -74,7 +74,7 @@ pub(crate) struct MeFmu {
 
 impl MeFmu {
     fn call_error(&self, call: &'static str, e: fmi::fmi2::Fmi2Error, time: f64) -> Error {
-        crate::fmu::call_error(&self.fmu, &self.instance_name, call, &e, time)
+        crate::error::call_error(&self.fmu, &self.instance_name, call, &e, time)
     }
 
     fn solver_error(&self, call: &'static str, time: f64, message: String) -> Error {
