@@ -9,8 +9,10 @@ import base64
 import csv
 import io
 import json
+import os
 import pathlib
 import shutil
+import signal
 import subprocess
 import tempfile
 import time
@@ -34,7 +36,7 @@ class Browser:
             [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
              "--remote-debugging-port=0", f"--user-data-dir={profile}",
              "--window-size=1280,1000", "about:blank"],
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
         port_file = profile / "DevToolsActivePort"
         deadline = time.time() + 30
         while not port_file.is_file() or not port_file.read_text().strip():
@@ -96,11 +98,24 @@ class Browser:
         return Image.open(io.BytesIO(data)).convert("RGB")
 
     def close(self):
+        # Ask Chromium to quit, then end its whole process group: its helper processes write
+        # into the profile folder until they exit, and the folder is removed after this.
         try:
-            self.ws.close()
-        finally:
-            self.proc.terminate()
+            try:
+                self.ws.send(json.dumps({"id": self.next_id + 1, "method": "Browser.close"}))
+            finally:
+                self.ws.close()
+        except (OSError, websocket.WebSocketException):
+            pass
+        try:
             self.proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            pass
+        try:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        self.proc.wait(timeout=10)
 
 
 def colours(img: Image.Image) -> int:
