@@ -324,17 +324,20 @@ impl Drop for Slave {
 }
 
 impl Slave {
+    /// `Ok` for a call that succeeded, else its error (what the instance logged with it). The
+    /// success path is a comparison, inlined into every call; the error is built out of line.
+    #[inline]
     fn check(&self, call: &'static str, r: std::result::Result<Fmi2Res, Fmi2Error>) -> Result<()> {
         match r {
             Ok(_) => Ok(()),
-            Err(e) => Err(crate::error::call_error(
-                &self.fmu,
-                &self.instance_name,
-                call,
-                &e,
-                self.time,
-            )),
+            Err(e) => Err(self.call_failed(call, &e)),
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn call_failed(&self, call: &'static str, e: &Fmi2Error) -> crate::error::Error {
+        crate::error::call_error(&self.fmu, &self.instance_name, call, e, self.time)
     }
 
     /// Model Exchange: the events handled since initialization (None for Co-Simulation).

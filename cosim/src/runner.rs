@@ -548,6 +548,9 @@ impl Runner {
         if !reals.is_empty() {
             self.slaves[i].get_real(reals, &mut self.values[i][..reals.len()])?;
         }
+        if integers.is_empty() && booleans.is_empty() {
+            return Ok(());
+        }
         // Integer, then Boolean values, after the Real ones, as exact f64 (a Boolean 0 or 1).
         let mut start = reals.len();
         for (vrs, boolean) in [(integers, false), (booleans, true)] {
