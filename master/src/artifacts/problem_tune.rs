@@ -103,13 +103,7 @@ pub fn write(
     // The responses: time and every signal and variable reference the problem names.
     let recorded = problem.recorded_variables();
     let column_of = |var: &str| crate::problem::recorded_column(config, var);
-    let mut names: Vec<String> = problem
-        .objectives
-        .iter()
-        .map(|o| format!("min_{}", o.name))
-        .collect();
-    names.push("compromise".into());
-    for name in &names {
+    for name in &crate::experiments::problem_tune::chosen_names(problem) {
         let path = layout.response_csv(label, name);
         let Some((_, run)) = runs.iter().find(|(n, _)| n == name) else {
             let _ = std::fs::remove_file(&path);
@@ -185,9 +179,10 @@ pub fn read_points(
         let x = values(&name, &best["point"])?;
         points.push((name, x));
     }
-    if summary["compromise"].is_object() {
-        let x = values("compromise", &summary["compromise"])?;
-        points.push(("compromise".to_string(), x));
+    let compromise = crate::experiments::problem_tune::COMPROMISE;
+    if summary[compromise].is_object() {
+        let x = values(compromise, &summary[compromise])?;
+        points.push((compromise.to_string(), x));
     }
     if points.is_empty() {
         return Err(bad(

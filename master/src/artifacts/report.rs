@@ -500,7 +500,7 @@ fn problem_front(
                 t.compromise
                     .as_ref()
                     .filter(|c| same(c, p))
-                    .map(|_| "compromise".to_string())
+                    .map(|_| crate::experiments::problem_tune::COMPROMISE.to_string())
             }),
     };
     let objective = |k: usize| {
@@ -513,12 +513,7 @@ fn problem_front(
             )
         })
     };
-    let mut names: Vec<String> = problem
-        .objectives
-        .iter()
-        .map(|o| format!("min_{}", o.name))
-        .collect();
-    names.push("compromise".into());
+    let names = crate::experiments::problem_tune::chosen_names(problem);
     Front {
         figure: format!("{label}_front.svg"),
         title: format!("the Pareto front of {label}"),

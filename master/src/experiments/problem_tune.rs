@@ -16,6 +16,27 @@ use crate::error::{Error, Result};
 use crate::problem::{Measured, Problem, Resolved};
 use cosim::runner::{ParamHandle, ParamValue, RunResult};
 
+/// The name of the chosen point that is best in the objective `objective` (its response files
+/// and its entry in the summary).
+pub fn best_name(objective: &str) -> String {
+    format!("min_{objective}")
+}
+
+/// The name of the chosen compromise point.
+pub const COMPROMISE: &str = "compromise";
+
+/// The names a problem's chosen points may have, in order: each objective's best, then the
+/// compromise (which a tuning of one objective has not).
+pub fn chosen_names(problem: &Problem) -> Vec<String> {
+    let mut names: Vec<String> = problem
+        .objectives
+        .iter()
+        .map(|o| best_name(&o.name))
+        .collect();
+    names.push(COMPROMISE.into());
+    names
+}
+
 /// The NSGA-II settings of a tuning.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Settings {
@@ -344,7 +365,7 @@ pub fn finish(
         .enumerate()
         .filter_map(|(j, o)| {
             let p = pareto.iter().min_by(|a, b| a.f[j].total_cmp(&b.f[j]))?;
-            Some((format!("min_{}", o.name), p.clone()))
+            Some((best_name(&o.name), p.clone()))
         })
         .collect();
     let compromise = (problem.objectives.len() > 1)
@@ -354,7 +375,7 @@ pub fn finish(
     let chosen: Vec<(String, &Point)> = best
         .iter()
         .map(|(n, p)| (n.clone(), p))
-        .chain(compromise.iter().map(|p| ("compromise".to_string(), p)))
+        .chain(compromise.iter().map(|p| (COMPROMISE.to_string(), p)))
         .collect();
     let mut runs = Vec::new();
     for (name, p) in chosen {
