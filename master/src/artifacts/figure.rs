@@ -1070,24 +1070,23 @@ impl Bars {
             let g = self.groups.len().max(1) as f64;
             let w = 0.8 / g;
             for (k, (_, colour, v)) in self.groups.iter().enumerate() {
-                let bars = v.iter().enumerate().filter_map(|(c, &v)| {
-                    let top = ok(v)?;
-                    let x = c as f64 + 0.1 + k as f64 * w;
-                    Some(Rectangle::new(
-                        [(x + 0.05 * w, base), (x + 0.95 * w, top)],
-                        colour.filled(),
-                    ))
-                });
+                // Each drawn bar's left edge, right edge and value.
+                let drawn: Vec<(f64, f64, f64)> = v
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(c, &v)| {
+                        let x = c as f64 + 0.1 + k as f64 * w;
+                        Some((x + 0.05 * w, x + 0.95 * w, ok(v)?))
+                    })
+                    .collect();
+                let bars = drawn
+                    .iter()
+                    .map(|&(l, r, top)| Rectangle::new([(l, base), (r, top)], colour.filled()));
                 chart.draw_series(bars).map_err(draw_error)?;
                 // A line at each bar's value, so that a value at the baseline (a ratio of
                 // exactly 1) is seen, not a bar of no height.
-                let tops = v.iter().enumerate().filter_map(|(c, &v)| {
-                    let top = ok(v)?;
-                    let x = c as f64 + 0.1 + k as f64 * w;
-                    Some(PathElement::new(
-                        vec![(x + 0.05 * w, top), (x + 0.95 * w, top)],
-                        colour.stroke_width(3),
-                    ))
+                let tops = drawn.iter().map(|&(l, r, top)| {
+                    PathElement::new(vec![(l, top), (r, top)], colour.stroke_width(3))
                 });
                 chart.draw_series(tops).map_err(draw_error)?;
             }
