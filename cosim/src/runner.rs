@@ -442,16 +442,29 @@ pub enum StepControl {
 }
 
 /// One instance of each FMU of a system, for one thread.
+///
+/// The values read from all FMUs live in one array, FMU after FMU (each FMU's Real, then
+/// Integer, then Boolean slots); inputs and recorded columns are resolved once to positions in
+/// it, so that a step moves values by plain indexing and calls `fmi2SetReal`/`fmi2GetReal` on
+/// contiguous slices.
 pub struct Runner {
     system: Arc<System>,
     slaves: Vec<Slave>,
-    /// Per FMU, the values read: Real, then Integer, then Boolean (as f64).
-    values: Vec<Vec<f64>>,
-    /// Per FMU, the value references of its Real inputs.
-    in_vrs: Vec<Vec<u32>>,
-    in_vals: Vec<Vec<f64>>,
+    /// Every FMU's values read, FMU after FMU (Integer and Boolean values as exact f64).
+    values: Vec<f64>,
+    /// Where each FMU's values start in `values`.
+    offset: Vec<usize>,
+    /// Per FMU, the value references of its Real inputs and where their sources are in
+    /// `values`.
+    real_inputs: Vec<(Vec<u32>, Vec<usize>)>,
+    /// Scratch for the Real input values of one FMU.
+    in_vals: Vec<f64>,
     /// Scratch for Integer and Boolean values (fmi2Boolean is an integer).
     ints: Vec<i32>,
+    /// (column, position in `values`) recorded at `t_k` before any step.
+    record_at_tk: Vec<(usize, usize)>,
+    /// Per FMU, (column, position in `values`) recorded after the doStep of a sampled FMU.
+    record_sampled: Vec<Vec<(usize, usize)>>,
     fresh: bool,
 }
 
@@ -464,34 +477,50 @@ impl Runner {
             .zip(&system.integration)
             .map(|(f, how)| f.instantiate_as(*how))
             .collect::<Result<Vec<_>>>()?;
-        let values = system
-            .reads
-            .iter()
-            .map(|r| vec![0.0; r.iter().map(Vec::len).sum()])
-            .collect();
-        let in_vrs = system
+        let mut offset = Vec::with_capacity(system.reads.len());
+        let mut n_values = 0;
+        for r in &system.reads {
+            offset.push(n_values);
+            n_values += r.iter().map(Vec::len).sum::<usize>();
+        }
+        let at = |src: Source| offset[src.fmu] + src.slot;
+        let real_inputs = system
             .inputs
             .iter()
-            .map(|l| l[0].iter().map(|(vr, _)| *vr).collect())
+            .map(|l| l[0].iter().map(|&(vr, src)| (vr, at(src))).unzip())
             .collect();
-        let in_vals = system
-            .inputs
-            .iter()
-            .map(|l| vec![0.0; l[0].len()])
-            .collect();
+        let widest_input = system.inputs.iter().map(|l| l[0].len()).max();
         let widest = system
             .reads
             .iter()
             .flat_map(|r| r[1..].iter().map(Vec::len))
             .max()
             .unwrap_or(0);
+        let record_at_tk = system
+            .record_at_tk
+            .iter()
+            .map(|&(col, src)| (col, at(src)))
+            .collect();
+        let record_sampled = system
+            .record_sampled
+            .iter()
+            .enumerate()
+            .map(|(fmu, l)| {
+                l.iter()
+                    .map(|&(col, slot)| (col, offset[fmu] + slot))
+                    .collect()
+            })
+            .collect();
         Ok(Runner {
             system,
             slaves,
-            values,
-            in_vrs,
-            in_vals,
+            values: vec![0.0; n_values],
+            offset,
+            real_inputs,
+            in_vals: vec![0.0; widest_input.unwrap_or(0)],
             ints: vec![0; widest],
+            record_at_tk,
+            record_sampled,
             fresh: true,
         })
     }
@@ -545,14 +574,16 @@ impl Runner {
 
     fn read(&mut self, sys: &System, i: usize) -> Result<()> {
         let [reals, integers, booleans] = &sys.reads[i];
+        let start = self.offset[i];
         if !reals.is_empty() {
-            self.slaves[i].get_real(reals, &mut self.values[i][..reals.len()])?;
+            let values = &mut self.values[start..start + reals.len()];
+            self.slaves[i].get_real(reals, values)?;
         }
         if integers.is_empty() && booleans.is_empty() {
             return Ok(());
         }
         // Integer, then Boolean values, after the Real ones, as exact f64 (a Boolean 0 or 1).
-        let mut start = reals.len();
+        let mut start = start + reals.len();
         for (vrs, boolean) in [(integers, false), (booleans, true)] {
             if vrs.is_empty() {
                 continue;
@@ -563,7 +594,7 @@ impl Runner {
             } else {
                 self.slaves[i].get_integer(vrs, buf)?;
             }
-            for (slot, v) in self.values[i][start..].iter_mut().zip(buf.iter()) {
+            for (slot, v) in self.values[start..].iter_mut().zip(buf.iter()) {
                 *slot = if boolean {
                     f64::from(u8::from(*v != 0))
                 } else {
@@ -576,17 +607,19 @@ impl Runner {
     }
 
     fn value(&self, src: Source) -> f64 {
-        self.values[src.fmu][src.slot]
+        self.values[self.offset[src.fmu] + src.slot]
     }
 
     fn set_inputs(&mut self, sys: &System, i: usize) -> Result<()> {
-        let [reals, integers, booleans] = &sys.inputs[i];
-        for (j, (_, src)) in reals.iter().enumerate() {
-            self.in_vals[i][j] = self.value(*src);
+        let (vrs, sources) = &self.real_inputs[i];
+        if !vrs.is_empty() {
+            let in_vals = &mut self.in_vals[..vrs.len()];
+            for (v, &at) in in_vals.iter_mut().zip(sources) {
+                *v = self.values[at];
+            }
+            self.slaves[i].set_real(vrs, in_vals)?;
         }
-        if !reals.is_empty() {
-            self.slaves[i].set_real(&self.in_vrs[i], &self.in_vals[i])?;
-        }
+        let [_, integers, booleans] = &sys.inputs[i];
         if !integers.is_empty() {
             // The source is an Integer output: its f64 is a whole number in i32's range.
             let (vrs, vals): (Vec<u32>, Vec<i32>) = integers
@@ -617,15 +650,15 @@ impl Runner {
         Ok(())
     }
 
-    fn record_at_tk(&self, sys: &System, row: &mut [f64]) {
-        for &(col, src) in &sys.record_at_tk {
-            row[col] = self.value(src);
+    fn record_at_tk(&self, row: &mut [f64]) {
+        for &(col, at) in &self.record_at_tk {
+            row[col] = self.values[at];
         }
     }
 
-    fn record_sampled(&self, sys: &System, row: &mut [f64], fmu: usize) {
-        for &(col, slot) in &sys.record_sampled[fmu] {
-            row[col] = self.values[fmu][slot];
+    fn record_sampled(&self, row: &mut [f64], fmu: usize) {
+        for &(col, at) in &self.record_sampled[fmu] {
+            row[col] = self.values[at];
         }
     }
 
@@ -692,7 +725,7 @@ impl Runner {
         for k in 0..=n {
             let t = t0 + k as f64 * h;
             row[0] = t;
-            self.record_at_tk(&sys, &mut row);
+            self.record_at_tk(&mut row);
             if k < n && result.terminated_by.is_none() {
                 let t_next = t0 + (k + 1) as f64 * h;
                 let mut ended = None;
@@ -706,7 +739,7 @@ impl Runner {
                             }
                             self.read(&sys, i)?;
                             if sys.sampled[i] {
-                                self.record_sampled(&sys, &mut row, i);
+                                self.record_sampled(&mut row, i);
                             }
                         }
                     }
@@ -722,7 +755,7 @@ impl Runner {
                         for i in 0..n_fmus {
                             self.read(&sys, i)?;
                             if sys.sampled[i] {
-                                self.record_sampled(&sys, &mut row, i);
+                                self.record_sampled(&mut row, i);
                             }
                         }
                     }

@@ -147,6 +147,7 @@ impl Logger {
     }
 
     /// Whether a category is on.
+    #[inline]
     pub fn is_enabled(&self, category: Category) -> bool {
         self.enabled & category.bit() != 0 && self.callback.is_some()
     }

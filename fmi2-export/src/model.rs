@@ -153,6 +153,28 @@ pub trait Fmi2Model: Sized + Clone + Send + Serialize + DeserializeOwned + 'stat
     /// Writes a Real variable.
     fn set_real(&mut self, vr: u32, value: f64) -> ModelResult;
 
+    /// Reads the Real variables `vrs` into `values` (of the same length) for `fmi2GetReal`,
+    /// after the layer has checked that each is a Real variable; on failure, the position of
+    /// the value that failed and why. The default calls [`Fmi2Model::get_real`] for each.
+    #[inline]
+    fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), (usize, ModelError)> {
+        for (i, (&vr, v)) in vrs.iter().zip(values.iter_mut()).enumerate() {
+            *v = self.get_real(vr).map_err(|e| (i, e))?;
+        }
+        Ok(())
+    }
+
+    /// Writes the Real variables `vrs` from `values` for `fmi2SetReal`, after the layer has
+    /// checked that each may be set now and every value is finite; on failure, the position of
+    /// the value that failed and why. The default calls [`Fmi2Model::set_real`] for each.
+    #[inline]
+    fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), (usize, ModelError)> {
+        for (i, (&vr, &v)) in vrs.iter().zip(values).enumerate() {
+            self.set_real(vr, v).map_err(|e| (i, e))?;
+        }
+        Ok(())
+    }
+
     /// Reads an Integer variable.
     fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
         Err(ModelError::error(format!(

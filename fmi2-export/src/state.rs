@@ -50,6 +50,7 @@ impl State {
     }
 
     /// Whether the state is in `mask`.
+    #[inline]
     pub fn is_in(self, mask: u16) -> bool {
         (self as u16) & mask != 0
     }
@@ -260,6 +261,7 @@ macro_rules! function_items {
             ];
 
             /// The exported C name, e.g. `fmi2DoStep`.
+            #[inline]
             pub fn c_name(self) -> &'static str {
                 match self {
                     $(Function::$cv => stringify!($cc),)*
@@ -269,17 +271,20 @@ macro_rules! function_items {
             }
 
             /// Whether the function belongs to Model Exchange only.
+            #[inline]
             pub fn is_model_exchange_only(self) -> bool {
                 matches!(self, $(Function::$mv)|*)
             }
 
             /// Whether the function belongs to Co-Simulation only.
+            #[inline]
             pub fn is_co_simulation_only(self) -> bool {
                 matches!(self, $(Function::$sv)|*)
             }
         }
 
         /// The allowed-state mask of each instance function.
+        #[inline]
         pub const fn allowed(function: Function) -> u16 {
             match function {
                 $(Function::$cv => $cm,)*

@@ -518,11 +518,13 @@ macro_rules! variables {
                 &[$($spec.with_vr($name::$variant as u32)),+];
 
             /// The variant of a value reference, if there is one.
+            #[inline]
             pub fn from_vr(vr: u32) -> Option<Self> {
                 Self::ALL.get(vr as usize).copied()
             }
 
             /// The row of the variable table of this variant.
+            #[inline]
             pub fn spec(self) -> &'static $crate::VarSpec {
                 &Self::VARIABLES[self as usize]
             }
@@ -538,6 +540,7 @@ macro_rules! variables {
 
         impl $name {
             /// Reads the variable from `model`, as the requested type `T`.
+            #[inline]
             pub fn get<T: $crate::vars::Value>(self, model: &mut $model) -> $crate::ModelResult<T> {
                 let spec = self.spec();
                 match self {
@@ -549,6 +552,7 @@ macro_rules! variables {
             }
 
             /// Writes the variable into `model`.
+            #[inline]
             pub fn set<T: $crate::vars::Value>(
                 self,
                 model: &mut $model,
@@ -561,6 +565,7 @@ macro_rules! variables {
             }
 
             /// [`Self::get`] by value reference.
+            #[inline]
             pub fn get_vr<T: $crate::vars::Value>(
                 model: &mut $model,
                 vr: u32,
@@ -569,6 +574,7 @@ macro_rules! variables {
             }
 
             /// [`Self::set`] by value reference.
+            #[inline]
             pub fn set_vr<T: $crate::vars::Value>(
                 model: &mut $model,
                 vr: u32,

@@ -96,10 +96,12 @@ impl Fmi2Model for Controller {
         }
     }
 
+    #[inline]
     fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
         Vr::get_vr(self, vr)
     }
 
+    #[inline]
     fn set_real(&mut self, vr: u32, value: f64) -> ModelResult {
         Vr::set_vr(self, vr, value)
     }

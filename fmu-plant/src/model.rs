@@ -165,10 +165,12 @@ impl Fmi2Model for DeltaRobot {
         }
     }
 
+    #[inline]
     fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
         Vr::get_vr(self, vr)
     }
 
+    #[inline]
     fn set_real(&mut self, vr: u32, value: f64) -> ModelResult {
         // Parameters and the initial state move the platform. Robot parameters and end stops
         // are checked together when initialization ends: single values may pass through

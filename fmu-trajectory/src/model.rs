@@ -52,12 +52,20 @@ impl Hasher for TimeHasher {
     }
 }
 
-/// Samples already computed for one geometry, by the bits of their time. Not part of the
-/// model's state: two models that differ only in their memos are equal.
+/// Samples already computed for one geometry, in the order they were first asked for, with an
+/// index by the bits of their time. A run asks for the times of the last run in the same order,
+/// so the lookup first tries the sample after the last one found: one comparison per step.
+/// Not part of the model's state: two models that differ only in their memos are equal.
 #[derive(Clone, Debug, Default)]
 struct Memo {
     geometry: [u64; 4],
-    samples: HashMap<u64, Sample, BuildHasherDefault<TimeHasher>>,
+    /// The bits of each sample's time.
+    times: Vec<u64>,
+    samples: Vec<Sample>,
+    /// Position in `times` by time bits.
+    index: HashMap<u64, usize, BuildHasherDefault<TimeHasher>>,
+    /// Where the next lookup looks first: after the last sample found or kept.
+    next: usize,
 }
 
 impl PartialEq for Memo {
@@ -72,15 +80,26 @@ impl Memo {
         let g = &params.geometry;
         let geometry = [g.r_base, g.r_platform, g.l_arm, g.l_rod].map(f64::to_bits);
         if geometry != self.geometry {
-            self.geometry = geometry;
-            self.samples.clear();
+            *self = Memo {
+                geometry,
+                ..Memo::default()
+            };
         }
-        if let Some(s) = self.samples.get(&t.to_bits()) {
-            return Ok(*s);
+        let bits = t.to_bits();
+        let at = match self.times.get(self.next) {
+            Some(&b) if b == bits => Some(self.next),
+            _ => self.index.get(&bits).copied(),
+        };
+        if let Some(i) = at {
+            self.next = i + 1;
+            return Ok(self.samples[i]);
         }
         let s = reference(params, t)?;
         if self.samples.len() < MEMO_CAPACITY {
-            self.samples.insert(t.to_bits(), s);
+            self.index.insert(bits, self.samples.len());
+            self.times.push(bits);
+            self.samples.push(s);
+            self.next = self.samples.len();
         }
         Ok(s)
     }
@@ -138,15 +157,13 @@ impl DeltaTrajectory {
         self.time
     }
 
-    pub(crate) fn sample(&mut self) -> ModelResult<Sample> {
-        match self.sample {
-            Some(s) => Ok(s),
-            None => {
-                let s = self.memo.reference(&self.params, self.time).map_err(err)?;
-                self.sample = Some(s);
-                Ok(s)
-            }
+    #[inline]
+    pub(crate) fn sample(&mut self) -> ModelResult<&Sample> {
+        if self.sample.is_none() {
+            let s = self.memo.reference(&self.params, self.time).map_err(err)?;
+            self.sample = Some(s);
         }
+        Ok(self.sample.as_ref().expect("set above"))
     }
 
     /// Finite, positive lengths ([`RobotParams::validate`]); whether the geometry reaches the
@@ -188,10 +205,12 @@ impl Fmi2Model for DeltaTrajectory {
         self.memo = memo;
     }
 
+    #[inline]
     fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
         Vr::get_vr(self, vr)
     }
 
+    #[inline]
     fn set_real(&mut self, vr: u32, value: f64) -> ModelResult {
         // Geometry is checked as a whole when initialization ends: single values may pass
         // through combinations that make no robot on the way.
@@ -241,5 +260,41 @@ impl Fmi2Model for DeltaTrajectory {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The memo gives the computed reference bit for bit whatever the order of the times: in
+    /// order (the next-sample path), again from the start (a reset), out of order (an FMU state
+    /// restored to an earlier time, or a time not on the grid), and after the geometry changed.
+    #[test]
+    fn memo_matches_the_reference_in_any_order() {
+        let mut params = RobotParams::default();
+        let mut memo = Memo::default();
+        let times: Vec<f64> = (0..50).map(|k| k as f64 * 1e-3).collect();
+        let check = |memo: &mut Memo, params: &RobotParams, t: f64| {
+            let got = memo.reference(params, t).unwrap().map(f64::to_bits);
+            let want = reference(params, t).unwrap().map(f64::to_bits);
+            assert_eq!(got, want, "t = {t}");
+        };
+        for &t in &times {
+            check(&mut memo, &params, t);
+        }
+        assert_eq!(memo.samples.len(), 50);
+        for &t in &times {
+            check(&mut memo, &params, t);
+        }
+        for &t in [7e-3, 3e-3, 0.0375, 49e-3, 0.0].iter() {
+            check(&mut memo, &params, t);
+        }
+        assert_eq!(memo.samples.len(), 51, "only the new time 0.0375 is added");
+        params.geometry.l_rod = 0.76;
+        for &t in times.iter().rev() {
+            check(&mut memo, &params, t);
+        }
+        assert_eq!(memo.samples.len(), 50, "a new geometry starts a new memo");
     }
 }

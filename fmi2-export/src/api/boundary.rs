@@ -30,6 +30,7 @@ pub(super) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 /// `c` must be null or a pointer returned by `fmi2Instantiate` of this library that has not
 /// been freed. A pointer to some other live object is detected by its tag with high
 /// probability, but the standard makes it the importer's duty not to pass one.
+#[inline]
 pub(super) unsafe fn instance_mut<'a, M: Fmi2Model>(
     c: Fmi2Component,
 ) -> Option<&'a mut Instance<M>> {
@@ -48,10 +49,12 @@ pub(super) unsafe fn instance_mut<'a, M: Fmi2Model>(
     Some(unsafe { &mut *(c as *mut Instance<M>) })
 }
 
-/// The boundary every instance function goes through (see the module docs).
+/// The boundary every instance function goes through (see the module docs). Inlined into each
+/// function, so that the checks of that function's state mask and interface fold to constants.
 ///
 /// # Safety
 /// As [`instance_mut`].
+#[inline(always)]
 pub(super) unsafe fn call<M: Fmi2Model>(
     c: Fmi2Component,
     function: Function,
@@ -151,6 +154,7 @@ pub(super) unsafe fn c_str<'a>(s: *const c_char) -> Option<&'a str> {
 ///
 /// # Safety
 /// `ptr` is null or points to `n` readable elements.
+#[inline]
 pub(super) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
     if n == 0 {
         return Ok(&[]);
@@ -168,6 +172,7 @@ pub(super) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> CallRe
 ///
 /// # Safety
 /// `ptr` is null or points to `n` writable elements not aliased by any other argument.
+#[inline]
 pub(super) unsafe fn slice_mut<'a, T>(
     ptr: *mut T,
     n: usize,

@@ -52,18 +52,56 @@ impl Failure {
     }
 }
 
-getter!(
-    /// `fmi2GetReal`: every value returned is finite, else `fmi2Error` naming the variable.
-    get_real, GetReal, Fmi2Real, Real, |inst, vr| {
-        inst.model.get_real(vr).and_then(|x| {
-            if x.is_finite() {
-                Ok(x)
-            } else {
-                Err(crate::ModelError::error(format!("value {x:?} is not finite")))
-            }
-        })
+/// `fmi2GetReal`: the value references are checked first, then the model reads them all
+/// ([`Fmi2Model::get_reals`]); every value returned is finite, else `fmi2Error` naming the
+/// variable.
+///
+/// # Safety
+/// `vr` and `value` are null or hold `nvr` elements.
+pub unsafe fn get_real<M: Fmi2Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Real,
+) -> Fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            Function::GetReal,
+            || {
+                format!(
+                    "nvr={nvr}, vr={}",
+                    list(slice(vr, nvr, "vr").unwrap_or(&[]))
+                )
+            },
+            |inst| {
+                let vrs = slice(vr, nvr, "vr")?;
+                let values = slice_mut(value, nvr, "value")?;
+                for &r in vrs {
+                    inst.checked(r, TypeKind::Real, false)?;
+                }
+                inst.model
+                    .get_reals(vrs, values)
+                    .map_err(|(i, e)| Failure::from(e).with_context::<M>(vrs[i]))?;
+                match values.iter().position(|x| !x.is_finite()) {
+                    None => Ok(Fmi2Status::Ok),
+                    Some(i) => Err(not_finite::<M>(vrs[i], values[i])),
+                }
+            },
+        )
     }
-);
+}
+
+/// The failure of a Real value that is not finite, naming its variable.
+#[cold]
+fn not_finite<M: Fmi2Model>(vr: Fmi2ValueReference, x: f64) -> Failure {
+    Failure::from(crate::ModelError::error(format!(
+        "value {x:?} is not finite"
+    )))
+    .with_context::<M>(vr)
+}
+
 getter!(
     /// `fmi2GetInteger`.
     get_integer, GetInteger, Fmi2Integer, Integer, |inst, vr| inst.model.get_integer(vr)
@@ -142,16 +180,48 @@ macro_rules! setter {
     };
 }
 
-setter!(
-    /// `fmi2SetReal`: NaN and infinite values are rejected with `fmi2Error` naming the variable.
-    set_real, SetReal, Fmi2Real, Real, |inst, vr, v| {
-        if v.is_finite() {
-            inst.model.set_real(vr, v)
-        } else {
-            Err(crate::ModelError::error(format!("value {v:?} is not finite")))
-        }
+/// `fmi2SetReal`: every value reference is checked (type, and settable in the current state)
+/// and every value must be finite before the model writes any ([`Fmi2Model::set_reals`]); NaN
+/// and infinite values are `fmi2Error` naming the variable.
+///
+/// # Safety
+/// `vr` and `value` are null or hold `nvr` elements.
+pub unsafe fn set_real<M: Fmi2Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Real,
+) -> Fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        call::<M>(
+            c,
+            Function::SetReal,
+            || {
+                format!(
+                    "nvr={nvr}, vr={}, value={}",
+                    list(slice(vr, nvr, "vr").unwrap_or(&[])),
+                    list(slice(value, nvr, "value").unwrap_or(&[]))
+                )
+            },
+            |inst| {
+                let vrs = slice(vr, nvr, "vr")?;
+                let values = slice(value, nvr, "value")?;
+                for (&r, &x) in vrs.iter().zip(values) {
+                    inst.checked(r, TypeKind::Real, true)?;
+                    if !x.is_finite() {
+                        return Err(not_finite::<M>(r, x));
+                    }
+                }
+                inst.model
+                    .set_reals(vrs, values)
+                    .map_err(|(i, e)| Failure::from(e).with_context::<M>(vrs[i]))?;
+                Ok(Fmi2Status::Ok)
+            },
+        )
     }
-);
+}
+
 setter!(
     /// `fmi2SetInteger`.
     set_integer, SetInteger, Fmi2Integer, Integer, |inst, vr, v| inst.model.set_integer(vr, v)
