@@ -104,7 +104,21 @@ pub struct Instance<M: Fmi2Model> {
     /// Per value reference, what the get and set functions check, resolved once: see
     /// [`Access`].
     pub(crate) access: Box<[Access]>,
+    /// The value references of the last `fmi2GetReal` (0) and `fmi2SetReal` (1) whose checks
+    /// passed, and the state they passed in: see [`Instance::check_reals`].
+    checked_reals: [CheckedList; 2],
 }
+
+/// A list of value references that passed the checks of [`Instance::checked`] in `state`.
+#[derive(Clone, Debug, Default)]
+struct CheckedList {
+    state: Option<State>,
+    vrs: Vec<u32>,
+}
+
+/// The longest list [`Instance::check_reals`] keeps (an importer that exchanges more values per
+/// call pays the per-value checks, nothing else).
+const CHECKED_LIST_MAX: usize = 256;
 
 /// What `fmi2Get*` and `fmi2Set*` check of one value reference, resolved once per instance from
 /// the variable table, so that a call checks each value by two comparisons: the variable's type
@@ -155,6 +169,7 @@ impl<M: Fmi2Model> Instance<M> {
             stop_time: None,
             terminate_requested: false,
             access: Self::access_table(),
+            checked_reals: Default::default(),
         }
     }
 
@@ -186,6 +201,29 @@ impl<M: Fmi2Model> Instance<M> {
             return Ok(());
         }
         self.refused(vr, expected, set)
+    }
+
+    /// [`Self::checked`] of every Real value reference of one `fmi2GetReal` (`set` false) or
+    /// `fmi2SetReal` (`set` true). An importer exchanges the same list at every step, so the
+    /// list that passed last, in the same state, passes again without a lookup: the outcome of
+    /// the checks depends only on the value reference, the type and the state. Any other list
+    /// is checked value by value (and kept, if it passes).
+    #[inline]
+    pub(crate) fn check_reals(&mut self, vrs: &[u32], set: bool) -> CallResult {
+        let last = &self.checked_reals[usize::from(set)];
+        if last.state == Some(self.state) && last.vrs.as_slice() == vrs {
+            return Ok(());
+        }
+        for &vr in vrs {
+            self.checked(vr, TypeKind::Real, set)?;
+        }
+        if vrs.len() <= CHECKED_LIST_MAX {
+            let last = &mut self.checked_reals[usize::from(set)];
+            last.state = Some(self.state);
+            last.vrs.clear();
+            last.vrs.extend_from_slice(vrs);
+        }
+        Ok(())
     }
 
     /// The error of a value reference that [`Self::checked`] refused.

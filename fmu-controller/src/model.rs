@@ -58,6 +58,7 @@ impl Controller {
 
     /// Output `i` (0..6: tau_1..3, U_1..3): the held value, or in Initialization Mode the
     /// law at the current inputs with I = 0.
+    #[inline]
     pub(crate) fn output(&self, i: usize) -> ModelResult<f64> {
         let pick = |o: &ControllerOutputs| if i < 3 { o.tau[i] } else { o.u[i - 3] };
         if self.initialized {

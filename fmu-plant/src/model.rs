@@ -70,6 +70,7 @@ impl DeltaRobot {
         &self.plant
     }
 
+    #[inline]
     pub(crate) fn platform(&mut self, axis: usize) -> ModelResult<f64> {
         let x = match self.platform {
             Some(x) => x,
@@ -90,6 +91,7 @@ impl DeltaRobot {
     }
 
     /// Output `i` of `[q_1..3, qd_1..3]`: the sensor reading, or the state.
+    #[inline]
     pub(crate) fn output(&self, i: usize) -> f64 {
         let s = &self.plant.state;
         match &self.reading {

@@ -10,6 +10,83 @@ use crate::error::{Error, Result};
 use crate::experiments::median;
 use cosim::runner::{Runner, StepControl, System};
 
+/// The model's own kernels, timed beside the direct loop (the criterion benchmarks of
+/// `it2-fuzzy` and `delta`, in the same process and rounds): medians per call.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct Kernels {
+    /// One centre-of-sets type reduction, Karnik-Mendel, 4 rules (s; `reduce/KM/N=4`).
+    pub type_reduction: f64,
+    /// One forward-dynamics evaluation at a regular state of the path (s; `forward_dynamics`).
+    pub forward_dynamics: f64,
+}
+
+impl Kernels {
+    /// What one step of the direct loop must at least do: three type reductions (one per
+    /// joint's controller) and the four forward-dynamics evaluations of the plant's RK4 step.
+    pub fn step(&self) -> f64 {
+        3.0 * self.type_reduction + 4.0 * self.forward_dynamics
+    }
+}
+
+/// Calls of each kernel per timing (one loop's worth: 4,000 steps).
+const KERNEL_CALLS: usize = 4000;
+
+/// 64 sets of four rules' centroid and firing intervals, spread as the criterion benchmark
+/// spreads them (a fixed linear congruential sequence, so that branch prediction cannot learn
+/// one case).
+fn reduction_cases() -> Vec<([it2_fuzzy::Interval; 4], [it2_fuzzy::Interval; 4])> {
+    use it2_fuzzy::Interval;
+    let mut state: u64 = 2016;
+    let mut uniform = move || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..64)
+        .map(|_| {
+            let y = std::array::from_fn(|_| {
+                let (c, d) = (2.0 * uniform() - 1.0, 0.2 * uniform());
+                Interval::new(c - d, c + d)
+            });
+            let f = std::array::from_fn(|_| {
+                let fu = uniform();
+                Interval::new(fu * uniform(), fu)
+            });
+            (y, f)
+        })
+        .collect()
+}
+
+/// Times [`KERNEL_CALLS`] calls of each kernel once; (type reduction, forward dynamics) per call.
+fn time_kernels(
+    cases: &[([it2_fuzzy::Interval; 4], [it2_fuzzy::Interval; 4])],
+    dynamics: &delta::Dynamics,
+    state: &delta::JointReference,
+    tau: &delta::nalgebra::Vector3<f64>,
+) -> Result<(f64, f64)> {
+    use std::hint::black_box;
+    let reducer = it2_fuzzy::TypeReducer::KarnikMendel;
+    let t = Instant::now();
+    for i in 0..KERNEL_CALLS {
+        let (y, f) = &cases[i & 63];
+        black_box(reducer.reduce(black_box(y), black_box(f)))
+            .map_err(|e| Error::config("bench", e.to_string()))?;
+    }
+    let reduction = t.elapsed().as_secs_f64() / KERNEL_CALLS as f64;
+    let t = Instant::now();
+    for _ in 0..KERNEL_CALLS {
+        black_box(dynamics.forward_dynamics(
+            black_box(&state.q),
+            black_box(&state.qd),
+            black_box(tau),
+        ))
+        .map_err(|e| Error::config("bench", e.to_string()))?;
+    }
+    let dynamics = t.elapsed().as_secs_f64() / KERNEL_CALLS as f64;
+    Ok((reduction, dynamics))
+}
+
 /// Medians of one benchmark run.
 #[derive(Clone, Copy, Debug, serde::Serialize)]
 pub struct LoopBench {
@@ -23,15 +100,36 @@ pub struct LoopBench {
     pub ratio: f64,
     /// Closed loops per second through FMI on one core.
     pub fmi_loops_per_second: f64,
+    /// The model's kernels, timed in the same rounds.
+    pub kernels: Kernels,
+    /// Communication steps of one loop.
+    pub steps: usize,
+}
+
+impl LoopBench {
+    /// One step of the direct loop (s).
+    pub fn direct_step(&self) -> f64 {
+        self.direct_median / self.steps as f64
+    }
 }
 
 /// Runs `repeats` FMI and direct loops alternately (after one warm-up run of each).
 pub fn closed_loop(system: Arc<System>, repeats: usize) -> Result<LoopBench> {
+    let steps = system.config().n_steps();
     let mut runner = Runner::new(system)?;
     let direct = DirectLoop::default();
     let reference = direct.reference()?;
     let mut fmi_times = Vec::new();
     let mut direct_times = Vec::new();
+    let cases = reduction_cases();
+    let dynamics = delta::Dynamics::default();
+    let state = delta::PaperTrajectory::default()
+        .joint_reference(&delta::Kinematics::default(), 1.3)
+        .map_err(|e| Error::config("bench", e.to_string()))?;
+    let tau = dynamics
+        .inverse_dynamics(&state.q, &state.qd, &state.qdd)
+        .map_err(|e| Error::config("bench", e.to_string()))?;
+    let (mut reduction_times, mut dynamics_times) = (Vec::new(), Vec::new());
     for i in 0..=repeats {
         let t = Instant::now();
         let run = runner.run(&[], &mut |_, _| StepControl::Continue);
@@ -47,9 +145,12 @@ pub fn closed_loop(system: Arc<System>, repeats: usize) -> Result<LoopBench> {
                 .error
                 .unwrap_or_else(|| Error::config("bench", "direct loop failed")));
         }
+        let (reduction, forward) = time_kernels(&cases, &dynamics, &state, &tau)?;
         if i > 0 {
             fmi_times.push(fmi);
             direct_times.push(dir);
+            reduction_times.push(reduction);
+            dynamics_times.push(forward);
         }
     }
     let fmi_median = median(fmi_times);
@@ -60,6 +161,11 @@ pub fn closed_loop(system: Arc<System>, repeats: usize) -> Result<LoopBench> {
         direct_median,
         ratio: fmi_median / direct_median,
         fmi_loops_per_second: 1.0 / fmi_median,
+        kernels: Kernels {
+            type_reduction: median(reduction_times),
+            forward_dynamics: median(dynamics_times),
+        },
+        steps,
     })
 }
 

@@ -78,9 +78,7 @@ pub unsafe fn get_real<M: Fmi2Model>(
             |inst| {
                 let vrs = slice(vr, nvr, "vr")?;
                 let values = slice_mut(value, nvr, "value")?;
-                for &r in vrs {
-                    inst.checked(r, TypeKind::Real, false)?;
-                }
+                inst.check_reals(vrs, false)?;
                 inst.model
                     .get_reals(vrs, values)
                     .map_err(|(i, e)| Failure::from(e).with_context::<M>(vrs[i]))?;
@@ -207,11 +205,9 @@ pub unsafe fn set_real<M: Fmi2Model>(
             |inst| {
                 let vrs = slice(vr, nvr, "vr")?;
                 let values = slice(value, nvr, "value")?;
-                for (&r, &x) in vrs.iter().zip(values) {
-                    inst.checked(r, TypeKind::Real, true)?;
-                    if !x.is_finite() {
-                        return Err(not_finite::<M>(r, x));
-                    }
+                inst.check_reals(vrs, true)?;
+                if let Some(i) = values.iter().position(|x| !x.is_finite()) {
+                    return Err(not_finite::<M>(vrs[i], values[i]));
                 }
                 inst.model
                     .set_reals(vrs, values)

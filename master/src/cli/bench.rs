@@ -101,5 +101,18 @@ pub fn bench(args: &SystemArgs, repeats: usize) -> Result<bool> {
         "  closed loops per second on one core:   {:.1}",
         b.fmi_loops_per_second
     );
+    let k = &b.kernels;
+    say!("one direct step against the model's kernels, timed in the same rounds (medians):");
+    say!(
+        "  3 x type reduction (KM, 4 rules) {:.1} ns + 4 x forward dynamics {:.1} ns = {:.1} ns",
+        k.type_reduction * 1e9,
+        k.forward_dynamics * 1e9,
+        k.step() * 1e9
+    );
+    say!(
+        "  direct step {:.1} ns: {:.3} x the kernels (target <= 1.3)",
+        b.direct_step() * 1e9,
+        b.direct_step() / k.step()
+    );
     Ok(true)
 }
