@@ -373,12 +373,14 @@ impl Slave {
     }
 
     /// fmi2SetReal.
+    #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
         let r = common!(self, i => i.set_real(vrs, values));
         self.check("fmi2SetReal", r)
     }
 
     /// fmi2GetReal.
+    #[inline]
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
         let r = common!(self, i => i.get_real(vrs, values));
         self.check("fmi2GetReal", r)
@@ -425,6 +427,7 @@ impl Slave {
     /// [`Slave::do_step`] where the next communication point is `t_next` (the runner's
     /// `t0 + (k + 1) h`, which may differ from `t + h` in the last bit): a Model Exchange FMU
     /// is integrated to exactly `t_next`, so that a time event on the grid shows in its row.
+    #[inline]
     pub fn do_step_until(&mut self, t: f64, h: f64, t_next: f64) -> Result<bool> {
         self.time = t;
         let instance = match &mut self.inner {

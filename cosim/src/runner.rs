@@ -60,7 +60,6 @@ pub struct System {
     fmus: Vec<Arc<FmuArchive>>,
     /// Per FMU, its interface and solver.
     integration: Vec<Integration>,
-    sampled: Vec<bool>,
     parameters: Vec<Vec<(ParamHandle, ParamValue)>>,
     /// String parameters: per FMU, (value reference, text).
     string_parameters: Vec<Vec<(u32, std::ffi::CString)>>,
@@ -76,7 +75,7 @@ pub struct System {
     columns: Vec<String>,
     /// Recorded at `t_k` before any step: (column, source) of the reference and ordinary FMUs.
     record_at_tk: Vec<(usize, Source)>,
-    /// Recorded after the doStep of each sampled FMU: (column, slot).
+    /// Recorded after the doStep of each sampled FMU (none for the others): (column, slot).
     record_sampled: Vec<Vec<(usize, usize)>>,
 }
 
@@ -259,7 +258,6 @@ impl System {
             config,
             fmus,
             integration,
-            sampled,
             parameters,
             string_parameters,
             inputs,
@@ -454,18 +452,30 @@ pub struct Runner {
     values: Vec<f64>,
     /// Where each FMU's values start in `values`.
     offset: Vec<usize>,
-    /// Per FMU, the value references of its Real inputs and where their sources are in
-    /// `values`.
-    real_inputs: Vec<(Vec<u32>, Vec<usize>)>,
+    /// Per FMU, what it exchanges at each step.
+    exchange: Vec<Exchange>,
     /// Scratch for the Real input values of one FMU.
     in_vals: Vec<f64>,
     /// Scratch for Integer and Boolean values (fmi2Boolean is an integer).
     ints: Vec<i32>,
     /// (column, position in `values`) recorded at `t_k` before any step.
     record_at_tk: Vec<(usize, usize)>,
-    /// Per FMU, (column, position in `values`) recorded after the doStep of a sampled FMU.
-    record_sampled: Vec<Vec<(usize, usize)>>,
     fresh: bool,
+}
+
+/// What one FMU exchanges at each step, resolved once per runner.
+struct Exchange {
+    /// Value references of its Real inputs.
+    in_vrs: Vec<u32>,
+    /// Where the values of its Real inputs are in [`Runner::values`].
+    in_from: Vec<usize>,
+    /// Value references of its Real outputs, read into `values[out..out + out_vrs.len()]`.
+    out_vrs: Vec<u32>,
+    out: usize,
+    /// It has Integer or Boolean inputs or outputs (exchanged after the Real ones).
+    discrete: bool,
+    /// A sampled FMU: (column, position in `values`) recorded after its doStep.
+    record_sampled: Vec<(usize, usize)>,
 }
 
 impl Runner {
@@ -484,12 +494,27 @@ impl Runner {
             n_values += r.iter().map(Vec::len).sum::<usize>();
         }
         let at = |src: Source| offset[src.fmu] + src.slot;
-        let real_inputs = system
-            .inputs
-            .iter()
-            .map(|l| l[0].iter().map(|&(vr, src)| (vr, at(src))).unzip())
+        let exchange: Vec<Exchange> = (0..slaves.len())
+            .map(|i| {
+                let [real_in, int_in, bool_in] = &system.inputs[i];
+                let [real_out, int_out, bool_out] = &system.reads[i];
+                let (in_vrs, in_from) = real_in.iter().map(|&(vr, src)| (vr, at(src))).unzip();
+                Exchange {
+                    in_vrs,
+                    in_from,
+                    out_vrs: real_out.clone(),
+                    out: offset[i],
+                    discrete: [int_in.len(), bool_in.len(), int_out.len(), bool_out.len()]
+                        .iter()
+                        .any(|&n| n > 0),
+                    record_sampled: system.record_sampled[i]
+                        .iter()
+                        .map(|&(col, slot)| (col, offset[i] + slot))
+                        .collect(),
+                }
+            })
             .collect();
-        let widest_input = system.inputs.iter().map(|l| l[0].len()).max();
+        let widest_input = exchange.iter().map(|x| x.in_vrs.len()).max();
         let widest = system
             .reads
             .iter()
@@ -501,26 +526,15 @@ impl Runner {
             .iter()
             .map(|&(col, src)| (col, at(src)))
             .collect();
-        let record_sampled = system
-            .record_sampled
-            .iter()
-            .enumerate()
-            .map(|(fmu, l)| {
-                l.iter()
-                    .map(|&(col, slot)| (col, offset[fmu] + slot))
-                    .collect()
-            })
-            .collect();
         Ok(Runner {
             system,
             slaves,
             values: vec![0.0; n_values],
             offset,
-            real_inputs,
+            exchange,
             in_vals: vec![0.0; widest_input.unwrap_or(0)],
             ints: vec![0; widest],
             record_at_tk,
-            record_sampled,
             fresh: true,
         })
     }
@@ -572,18 +586,25 @@ impl Runner {
         }
     }
 
+    /// Reads FMU `i`'s outputs into `values`.
+    #[inline]
     fn read(&mut self, sys: &System, i: usize) -> Result<()> {
+        let x = &self.exchange[i];
+        if !x.out_vrs.is_empty() {
+            let values = &mut self.values[x.out..x.out + x.out_vrs.len()];
+            self.slaves[i].get_real(&x.out_vrs, values)?;
+        }
+        if x.discrete {
+            self.read_discrete(sys, i)?;
+        }
+        Ok(())
+    }
+
+    /// Reads FMU `i`'s Integer, then Boolean outputs after its Real ones, as exact f64 (a
+    /// Boolean 0 or 1).
+    fn read_discrete(&mut self, sys: &System, i: usize) -> Result<()> {
         let [reals, integers, booleans] = &sys.reads[i];
-        let start = self.offset[i];
-        if !reals.is_empty() {
-            let values = &mut self.values[start..start + reals.len()];
-            self.slaves[i].get_real(reals, values)?;
-        }
-        if integers.is_empty() && booleans.is_empty() {
-            return Ok(());
-        }
-        // Integer, then Boolean values, after the Real ones, as exact f64 (a Boolean 0 or 1).
-        let mut start = start + reals.len();
+        let mut start = self.offset[i] + reals.len();
         for (vrs, boolean) in [(integers, false), (booleans, true)] {
             if vrs.is_empty() {
                 continue;
@@ -610,15 +631,25 @@ impl Runner {
         self.values[self.offset[src.fmu] + src.slot]
     }
 
+    /// Sets FMU `i`'s inputs from `values`.
+    #[inline]
     fn set_inputs(&mut self, sys: &System, i: usize) -> Result<()> {
-        let (vrs, sources) = &self.real_inputs[i];
-        if !vrs.is_empty() {
-            let in_vals = &mut self.in_vals[..vrs.len()];
-            for (v, &at) in in_vals.iter_mut().zip(sources) {
+        let x = &self.exchange[i];
+        if !x.in_vrs.is_empty() {
+            let in_vals = &mut self.in_vals[..x.in_vrs.len()];
+            for (v, &at) in in_vals.iter_mut().zip(&x.in_from) {
                 *v = self.values[at];
             }
-            self.slaves[i].set_real(vrs, in_vals)?;
+            self.slaves[i].set_real(&x.in_vrs, in_vals)?;
         }
+        if x.discrete {
+            self.set_discrete_inputs(sys, i)?;
+        }
+        Ok(())
+    }
+
+    /// Sets FMU `i`'s Integer and Boolean inputs from `values`.
+    fn set_discrete_inputs(&mut self, sys: &System, i: usize) -> Result<()> {
         let [_, integers, booleans] = &sys.inputs[i];
         if !integers.is_empty() {
             // The source is an Integer output: its f64 is a whole number in i32's range.
@@ -657,7 +688,7 @@ impl Runner {
     }
 
     fn record_sampled(&self, row: &mut [f64], fmu: usize) {
-        for &(col, at) in &self.record_sampled[fmu] {
+        for &(col, at) in &self.exchange[fmu].record_sampled {
             row[col] = self.values[at];
         }
     }
@@ -738,9 +769,7 @@ impl Runner {
                                 break;
                             }
                             self.read(&sys, i)?;
-                            if sys.sampled[i] {
-                                self.record_sampled(&mut row, i);
-                            }
+                            self.record_sampled(&mut row, i);
                         }
                     }
                     Algorithm::Jacobi => {
@@ -754,9 +783,7 @@ impl Runner {
                         }
                         for i in 0..n_fmus {
                             self.read(&sys, i)?;
-                            if sys.sampled[i] {
-                                self.record_sampled(&mut row, i);
-                            }
+                            self.record_sampled(&mut row, i);
                         }
                     }
                 }
