@@ -255,8 +255,10 @@ pub struct TuningBench {
     pub evals_per_second_1: f64,
     /// Evaluations per second on 2 threads (early stop on).
     pub evals_per_second_2: f64,
-    /// `evals_per_second_2 / evals_per_second_1`.
+    /// The median over the rounds of (1-thread time / 2-thread time) of the same batch.
     pub scaling: f64,
+    /// Rounds of the 1- and 2-thread batches, timed alternately.
+    pub rounds: usize,
     /// Wall time of the batch with early stopping, 2 threads (s).
     pub with_early_stop: f64,
     /// Wall time of the batch without early stopping, 2 threads (s).
@@ -266,6 +268,9 @@ pub struct TuningBench {
     /// Communication steps simulated with / without early stop.
     pub steps: (usize, usize),
 }
+
+/// Rounds of the tuning benchmark.
+const TUNING_ROUNDS: usize = 7;
 
 /// Runs the tuning benchmark on `candidates` random points at (alpha, Ku).
 pub fn tuning(system: Arc<System>, candidates: usize, alpha: f64, ku: f64) -> Result<TuningBench> {
@@ -287,41 +292,61 @@ pub fn tuning(system: Arc<System>, candidates: usize, alpha: f64, ku: f64) -> Re
             std::array::from_fn(|d| lo[d] + u(d) * (hi[d] - lo[d]))
         })
         .collect();
-    let batch = |e: &Evaluator, threads: usize| -> Result<f64> {
-        let pool = rayon::ThreadPoolBuilder::new()
+    let pool = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
-            .map_err(|err| Error::config("bench", err.to_string()))?;
-        // Warm the per-thread runners first (instantiation is not part of the throughput).
-        pool.install(|| {
-            (0..threads * 2).into_par_iter().for_each(|_| {
-                let _ = e.evaluate(&h.fuzzy(Some(alpha), ku, xs[0]));
-            })
-        });
+            .map_err(|err| Error::config("bench", err.to_string()))
+    };
+    let pools = [pool(1)?, pool(2)?];
+    let batch = |e: &Evaluator, pool: &rayon::ThreadPool| -> f64 {
         let t = Instant::now();
         pool.install(|| {
             xs.par_iter().for_each(|x| {
                 let _ = e.evaluate(&h.fuzzy(Some(alpha), ku, *x));
             })
         });
-        Ok(t.elapsed().as_secs_f64())
+        t.elapsed().as_secs_f64()
     };
-    let t1 = batch(&with, 1)?;
-    let t2 = batch(&with, 2)?;
+    // Warm the per-thread runners of both pools and both evaluators first (instantiation is
+    // not part of the throughput).
+    for p in &pools {
+        for e in [&with, &without] {
+            p.install(|| {
+                (0..p.current_num_threads() * 2)
+                    .into_par_iter()
+                    .for_each(|_| {
+                        let _ = e.evaluate(&h.fuzzy(Some(alpha), ku, xs[0]));
+                    })
+            });
+        }
+    }
+    // 1 and 2 threads side by side, round after round, so that both see the same machine;
+    // the scaling is the median of the rounds' ratios.
+    let (mut t1s, mut t2s, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..TUNING_ROUNDS {
+        let t1 = batch(&with, &pools[0]);
+        let t2 = batch(&with, &pools[1]);
+        t1s.push(t1);
+        t2s.push(t2);
+        ratios.push(t1 / t2);
+    }
+    let (t1, t2) = (median(t1s), median(t2s));
     let stops0 = with.counters.early_stops.load(Ordering::Relaxed);
     let steps0 = with.counters.steps.load(Ordering::Relaxed);
-    let t_with = batch(&with, 2)?;
+    let t_with = batch(&with, &pools[1]);
     let early_stops = with.counters.early_stops.load(Ordering::Relaxed) - stops0;
     let steps_with = with.counters.steps.load(Ordering::Relaxed) - steps0;
     let steps1 = without.counters.steps.load(Ordering::Relaxed);
-    let t_without = batch(&without, 2)?;
+    let t_without = batch(&without, &pools[1]);
     let steps_without = without.counters.steps.load(Ordering::Relaxed) - steps1;
     let n = candidates as f64;
     Ok(TuningBench {
         candidates,
         evals_per_second_1: n / t1,
         evals_per_second_2: n / t2,
-        scaling: t1 / t2,
+        scaling: median(ratios),
+        rounds: TUNING_ROUNDS,
         with_early_stop: t_with,
         without_early_stop: t_without,
         early_stops,

@@ -11,8 +11,8 @@ pub struct Args {
     /// Repetitions of each loop.
     #[arg(long, default_value_t = 21, value_parser = crate::cli::count(1))]
     pub repeats: usize,
-    /// Instead: tuning throughput, a batch of this many candidates on 1 and 2 threads, and
-    /// with and without the f1 early stop.
+    /// Instead: tuning throughput, a batch of this many candidates on 1 and 2 threads
+    /// (alternately, 7 rounds), and with and without the f1 early stop.
     #[arg(long, value_name = "CANDIDATES", value_parser = crate::cli::count(1))]
     pub tuning: Option<usize>,
 }
@@ -42,9 +42,13 @@ pub fn bench_tuning(args: &SystemArgs, candidates: usize) -> Result<bool> {
             "tuning evaluations (alpha 0.5, Ku {ku}, {} candidates over the box of docs/model.md 3.4):",
             b.candidates
         );
-        say!("  1 thread:  {:.1} evaluations/s", b.evals_per_second_1);
         say!(
-            "  2 threads: {:.1} evaluations/s (scaling {:.2})",
+            "  1 thread:  {:.1} evaluations/s (median of {} rounds)",
+            b.evals_per_second_1,
+            b.rounds
+        );
+        say!(
+            "  2 threads: {:.1} evaluations/s (scaling {:.2}, the median of the rounds' ratios)",
             b.evals_per_second_2,
             b.scaling
         );
