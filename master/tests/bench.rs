@@ -64,7 +64,10 @@ fn the_loop_benchmark_reports_both_loops_their_ratio_and_the_kernels() {
     assert!(measured(step), "{out}");
     // one step is the direct loop's median over its 4,000 steps
     assert!((step - direct * 1e6 / 4000.0).abs() < 0.1, "{out}");
-    assert!((step_ratio - step / kernels).abs() < 0.001 + 0.001 * step_ratio, "{out}");
+    assert!(
+        (step_ratio - step / kernels).abs() < 0.001 + 0.001 * step_ratio,
+        "{out}"
+    );
 }
 
 #[test]
