@@ -55,15 +55,17 @@ fn the_loop_benchmark_reports_both_loops_their_ratio_and_the_kernels() {
     let dynamics = number_after(&out, "+ 4 x forward dynamics");
     let kernels = number_after(&out, "ns =");
     assert!(measured(reduction) && measured(dynamics), "{out}");
+    // each printed to 0.1 ns, so the sum of the printed terms is within 7 x 0.05 ns of it
     assert!(
-        (kernels - (3.0 * reduction + 4.0 * dynamics)).abs() < 0.2,
+        (kernels - (3.0 * reduction + 4.0 * dynamics)).abs() < 0.4,
         "{out}"
     );
     let step = number_after(&out, "  direct step");
     let step_ratio = number_after(&out, "ns:");
     assert!(measured(step), "{out}");
     // one step is the direct loop's median over its 4,000 steps
-    assert!((step - direct * 1e6 / 4000.0).abs() < 0.1, "{out}");
+    // the median printed to 1 us (0.125 ns per step either way), the step to 0.1 ns
+    assert!((step - direct * 1e6 / 4000.0).abs() < 0.2, "{out}");
     assert!(
         (step_ratio - step / kernels).abs() < 0.001 + 0.001 * step_ratio,
         "{out}"
