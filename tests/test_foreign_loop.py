@@ -23,7 +23,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 PI = '''
-from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, String
+from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Boolean, Integer, Real, String
 
 
 class PiController(Fmi2Slave):
@@ -37,6 +37,7 @@ class PiController(Fmi2Slave):
         self.y = 0.0
         self.u = 0.0
         self.k = 0
+        self.enabled = False
         self.tag = "unset"
         self.integral = 0.0
         tunable = dict(causality=Fmi2Causality.parameter, variability=Fmi2Variability.tunable)
@@ -47,6 +48,7 @@ class PiController(Fmi2Slave):
         self.register_variable(Real("y", causality=Fmi2Causality.input))
         self.register_variable(Real("u", causality=Fmi2Causality.output))
         self.register_variable(Integer("k", causality=Fmi2Causality.output, variability=Fmi2Variability.discrete))
+        self.register_variable(Boolean("enabled", causality=Fmi2Causality.input, variability=Fmi2Variability.discrete))
 
     def do_step(self, t, h):
         if self.tag != "pi":
@@ -54,7 +56,8 @@ class PiController(Fmi2Slave):
         e = self.r - self.y
         self.integral += e * h
         self.u = self.Kp * e + self.Ki * self.integral
-        self.k += 1
+        if self.enabled:  # the Boolean arrived: the plant's in_step, true at every step
+            self.k += 1
         return True
 '''
 
@@ -120,6 +123,9 @@ to = "plant.F"
 [[connection]]
 from = "pi.k"
 to = "plant.k_in"
+[[connection]]
+from = "plant.in_step"
+to = "pi.enabled"
 '''
 
 PROBLEM = '''
@@ -215,10 +221,12 @@ class Loop:
             s.exitInitializationMode()
         x = plant.getReal([vr["plant"]["x"]])[0]
         u = pi.getReal([vr["pi"]["u"]])[0]
+        in_step = plant.getBoolean([vr["plant"]["in_step"]])[0]
         rows = [(0.0, x, u)]
         for k in range(N):
             t = k * STEP
             pi.setReal([vr["pi"]["y"]], [x])
+            pi.setBoolean([vr["pi"]["enabled"]], [in_step])
             pi.doStep(currentCommunicationPoint=t, communicationStepSize=STEP)
             u = pi.getReal([vr["pi"]["u"]])[0]
             count = pi.getInteger([vr["pi"]["k"]])[0]
@@ -226,6 +234,7 @@ class Loop:
             plant.setInteger([vr["plant"]["k_in"]], [count])
             plant.doStep(currentCommunicationPoint=t, communicationStepSize=STEP)
             x = plant.getReal([vr["plant"]["x"]])[0]
+            in_step = plant.getBoolean([vr["plant"]["in_step"]])[0]
             rows.append((t + STEP, x, u))
         for s in slaves.values():
             s.terminate()
@@ -245,7 +254,8 @@ def test_the_master_exchanges_integer_and_boolean_and_sets_a_string(master_bin, 
     with open(out) as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == N + 1
-    # pi.k counts the controller's steps; the plant saw each count in its own step.
+    # pi.k counts the controller's steps that had the plant's Boolean in_step (true at every
+    # step) as its input `enabled` (false until set); the plant saw each count in its own step.
     assert [int(float(r["pi.k"])) for r in rows] == list(range(N + 1))
     assert all(r["plant.in_step"] == "1.0" for r in rows[1:]), rows[:3]
     assert float(rows[-1]["plant.x"]) != 0.0

@@ -410,10 +410,9 @@ impl Slave {
         self.check("fmi2SetString", r)
     }
 
-    /// fmi2SetBoolean.
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<()> {
-        let values: Vec<i32> = values.iter().map(|&b| i32::from(b)).collect();
-        let r = common!(self, i => i.set_boolean(vrs, &values));
+    /// fmi2SetBoolean (fmi2Boolean values: 0 is false).
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
+        let r = common!(self, i => i.set_boolean(vrs, values));
         self.check("fmi2SetBoolean", r)
     }
 

@@ -456,7 +456,7 @@ pub struct Runner {
     exchange: Vec<Exchange>,
     /// Scratch for the Real input values of one FMU.
     in_vals: Vec<f64>,
-    /// Scratch for Integer and Boolean values (fmi2Boolean is an integer).
+    /// Scratch for Integer and Boolean values read or set (fmi2Boolean is an integer).
     ints: Vec<i32>,
     /// (column, position in `values`) recorded at `t_k` before any step.
     record_at_tk: Vec<(usize, usize)>,
@@ -474,6 +474,10 @@ struct Exchange {
     out: usize,
     /// It has Integer or Boolean inputs or outputs (exchanged after the Real ones).
     discrete: bool,
+    /// Value references of its Integer and of its Boolean inputs, and where their values are
+    /// in [`Runner::values`].
+    int_in: (Vec<u32>, Vec<usize>),
+    bool_in: (Vec<u32>, Vec<usize>),
     /// A sampled FMU: (column, position in `values`) recorded after its doStep.
     record_sampled: Vec<(usize, usize)>,
 }
@@ -507,6 +511,8 @@ impl Runner {
                     discrete: [int_in.len(), bool_in.len(), int_out.len(), bool_out.len()]
                         .iter()
                         .any(|&n| n > 0),
+                    int_in: int_in.iter().map(|&(vr, src)| (vr, at(src))).unzip(),
+                    bool_in: bool_in.iter().map(|&(vr, src)| (vr, at(src))).unzip(),
                     record_sampled: system.record_sampled[i]
                         .iter()
                         .map(|&(col, slot)| (col, offset[i] + slot))
@@ -515,10 +521,17 @@ impl Runner {
             })
             .collect();
         let widest_input = exchange.iter().map(|x| x.in_vrs.len()).max();
+        // the scratch of Integer and Boolean values, read or set
         let widest = system
             .reads
             .iter()
             .flat_map(|r| r[1..].iter().map(Vec::len))
+            .chain(
+                system
+                    .inputs
+                    .iter()
+                    .flat_map(|l| l[1..].iter().map(Vec::len)),
+            )
             .max()
             .unwrap_or(0);
         let record_at_tk = system
@@ -582,7 +595,7 @@ impl Runner {
         match v {
             ParamValue::Real(x) => s.set_real(&[h.vr], &[x]),
             ParamValue::Integer(i) => s.set_integer(&[h.vr], &[i]),
-            ParamValue::Boolean(b) => s.set_boolean(&[h.vr], &[b]),
+            ParamValue::Boolean(b) => s.set_boolean(&[h.vr], &[i32::from(b)]),
         }
     }
 
@@ -633,7 +646,7 @@ impl Runner {
 
     /// Sets FMU `i`'s inputs from `values`.
     #[inline]
-    fn set_inputs(&mut self, sys: &System, i: usize) -> Result<()> {
+    fn set_inputs(&mut self, i: usize) -> Result<()> {
         let x = &self.exchange[i];
         if !x.in_vrs.is_empty() {
             let in_vals = &mut self.in_vals[..x.in_vrs.len()];
@@ -643,28 +656,34 @@ impl Runner {
             self.slaves[i].set_real(&x.in_vrs, in_vals)?;
         }
         if x.discrete {
-            self.set_discrete_inputs(sys, i)?;
+            self.set_discrete_inputs(i)?;
         }
         Ok(())
     }
 
-    /// Sets FMU `i`'s Integer and Boolean inputs from `values`.
-    fn set_discrete_inputs(&mut self, sys: &System, i: usize) -> Result<()> {
-        let [_, integers, booleans] = &sys.inputs[i];
-        if !integers.is_empty() {
-            // The source is an Integer output: its f64 is a whole number in i32's range.
-            let (vrs, vals): (Vec<u32>, Vec<i32>) = integers
-                .iter()
-                .map(|&(vr, src)| (vr, self.value(src) as i32))
-                .unzip();
-            self.slaves[i].set_integer(&vrs, &vals)?;
-        }
-        if !booleans.is_empty() {
-            let (vrs, vals): (Vec<u32>, Vec<bool>) = booleans
-                .iter()
-                .map(|&(vr, src)| (vr, self.value(src) != 0.0))
-                .unzip();
-            self.slaves[i].set_boolean(&vrs, &vals)?;
+    /// Sets FMU `i`'s Integer and Boolean inputs from `values`, through the scratch `ints`
+    /// (no allocation per step).
+    fn set_discrete_inputs(&mut self, i: usize) -> Result<()> {
+        let x = &self.exchange[i];
+        for ((vrs, from), boolean) in [(&x.int_in, false), (&x.bool_in, true)] {
+            if vrs.is_empty() {
+                continue;
+            }
+            let buf = &mut self.ints[..vrs.len()];
+            for (v, &at) in buf.iter_mut().zip(from) {
+                let value = self.values[at];
+                // an Integer source's f64 is a whole number in i32's range; a Boolean is 0 or 1
+                *v = if boolean {
+                    i32::from(value != 0.0)
+                } else {
+                    value as i32
+                };
+            }
+            if boolean {
+                self.slaves[i].set_boolean(vrs, buf)?;
+            } else {
+                self.slaves[i].set_integer(vrs, buf)?;
+            }
         }
         Ok(())
     }
@@ -674,7 +693,7 @@ impl Runner {
             let v = self.value(src);
             match ty {
                 VarType::Integer => self.slaves[i].set_integer(&[vr], &[v as i32])?,
-                VarType::Boolean => self.slaves[i].set_boolean(&[vr], &[v != 0.0])?,
+                VarType::Boolean => self.slaves[i].set_boolean(&[vr], &[i32::from(v != 0.0)])?,
                 _ => self.slaves[i].set_real(&[vr], &[v])?,
             }
         }
@@ -734,7 +753,7 @@ impl Runner {
             }
             for i in 0..n_fmus {
                 self.set_initial_inputs(&sys, i)?;
-                self.set_inputs(&sys, i)?;
+                self.set_inputs(i)?;
             }
         }
         // A Model Exchange FMU may ask to terminate in its initial event iteration: the run
@@ -763,7 +782,7 @@ impl Runner {
                 match sys.config.algorithm {
                     Algorithm::GaussSeidel => {
                         for i in 0..n_fmus {
-                            self.set_inputs(&sys, i)?;
+                            self.set_inputs(i)?;
                             if self.slaves[i].do_step_until(t, h, t_next)? {
                                 ended = Some(i);
                                 break;
@@ -774,7 +793,7 @@ impl Runner {
                     }
                     Algorithm::Jacobi => {
                         for i in 0..n_fmus {
-                            self.set_inputs(&sys, i)?;
+                            self.set_inputs(i)?;
                         }
                         for i in 0..n_fmus {
                             if ended.is_none() && self.slaves[i].do_step_until(t, h, t_next)? {
