@@ -585,3 +585,43 @@ macro_rules! variables {
         }
     };
 }
+
+/// Writes, inside `impl Fmi2Model for Model`, the hooks that read and write the model's
+/// variables through the enum `Vr` that [`variables!`](crate::variables) declared `for Model`:
+/// `get_real`, `set_real`, `get_integer` and `set_integer` by `Vr::get_vr`/`Vr::set_vr`. A model
+/// that does more in one of them (the plant forgets its platform position when a Real is set)
+/// names the hooks it wants and writes the rest itself:
+/// `variable_hooks!(Vr: get_real, get_integer, set_integer);`.
+#[macro_export]
+macro_rules! variable_hooks {
+    ($vr:ident) => {
+        $crate::variable_hooks!($vr: get_real, set_real, get_integer, set_integer);
+    };
+    ($vr:ident: $($hook:ident),+ $(,)?) => {
+        $($crate::variable_hooks!(@hook $vr $hook);)+
+    };
+    (@hook $vr:ident get_real) => {
+        #[inline]
+        fn get_real(&mut self, vr: u32) -> $crate::ModelResult<f64> {
+            $vr::get_vr(self, vr)
+        }
+    };
+    (@hook $vr:ident set_real) => {
+        #[inline]
+        fn set_real(&mut self, vr: u32, value: f64) -> $crate::ModelResult {
+            $vr::set_vr(self, vr, value)
+        }
+    };
+    (@hook $vr:ident get_integer) => {
+        #[inline]
+        fn get_integer(&mut self, vr: u32) -> $crate::ModelResult<i32> {
+            $vr::get_vr(self, vr)
+        }
+    };
+    (@hook $vr:ident set_integer) => {
+        #[inline]
+        fn set_integer(&mut self, vr: u32, value: i32) -> $crate::ModelResult {
+            $vr::set_vr(self, vr, value)
+        }
+    };
+}

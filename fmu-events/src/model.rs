@@ -127,21 +127,7 @@ impl Fmi2Model for Events {
         }
     }
 
-    fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
-        Vr::get_vr(self, vr)
-    }
-
-    fn set_real(&mut self, vr: u32, value: f64) -> ModelResult {
-        Vr::set_vr(self, vr, value)
-    }
-
-    fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
-        Vr::get_vr(self, vr)
-    }
-
-    fn set_integer(&mut self, vr: u32, value: i32) -> ModelResult {
-        Vr::set_vr(self, vr, value)
-    }
+    fmi2_export::variable_hooks!(Vr);
 
     fn enter_initialization(&mut self, start_time: f64) -> ModelResult {
         self.start_time = start_time;

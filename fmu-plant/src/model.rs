@@ -167,10 +167,7 @@ impl Fmi2Model for DeltaRobot {
         }
     }
 
-    #[inline]
-    fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
-        Vr::get_vr(self, vr)
-    }
+    fmi2_export::variable_hooks!(Vr: get_real, get_integer, set_integer);
 
     #[inline]
     fn set_real(&mut self, vr: u32, value: f64) -> ModelResult {
@@ -178,14 +175,6 @@ impl Fmi2Model for DeltaRobot {
         // are checked together when initialization ends: single values may pass through
         // combinations that make no robot on the way.
         self.platform = None;
-        Vr::set_vr(self, vr, value)
-    }
-
-    fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
-        Vr::get_vr(self, vr)
-    }
-
-    fn set_integer(&mut self, vr: u32, value: i32) -> ModelResult {
         Vr::set_vr(self, vr, value)
     }
 

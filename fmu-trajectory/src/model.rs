@@ -159,11 +159,13 @@ impl DeltaTrajectory {
 
     #[inline]
     pub(crate) fn sample(&mut self) -> ModelResult<&Sample> {
-        if self.sample.is_none() {
-            let s = self.memo.reference(&self.params, self.time).map_err(err)?;
-            self.sample = Some(s);
+        match self.sample {
+            Some(ref s) => Ok(s),
+            None => {
+                let s = self.memo.reference(&self.params, self.time).map_err(err)?;
+                Ok(self.sample.insert(s))
+            }
         }
-        Ok(self.sample.as_ref().expect("set above"))
     }
 
     /// Finite, positive lengths ([`RobotParams::validate`]); whether the geometry reaches the
@@ -205,10 +207,7 @@ impl Fmi2Model for DeltaTrajectory {
         self.memo = memo;
     }
 
-    #[inline]
-    fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
-        Vr::get_vr(self, vr)
-    }
+    fmi2_export::variable_hooks!(Vr: get_real);
 
     #[inline]
     fn set_real(&mut self, vr: u32, value: f64) -> ModelResult {
