@@ -469,9 +469,9 @@ struct Exchange {
     in_vrs: Vec<u32>,
     /// Where the values of its Real inputs are in [`Runner::values`].
     in_from: Vec<usize>,
-    /// Value references of its Real outputs, read into `values[out..out + out_vrs.len()]`.
+    /// Value references of its Real outputs, read into the FMU's first slots of
+    /// [`Runner::values`] (from [`Runner::offset`]).
     out_vrs: Vec<u32>,
-    out: usize,
     /// It has Integer or Boolean inputs or outputs (exchanged after the Real ones).
     discrete: bool,
     /// Value references of its Integer and of its Boolean inputs, and where their values are
@@ -507,7 +507,6 @@ impl Runner {
                     in_vrs,
                     in_from,
                     out_vrs: real_out.clone(),
-                    out: offset[i],
                     discrete: [int_in.len(), bool_in.len(), int_out.len(), bool_out.len()]
                         .iter()
                         .any(|&n| n > 0),
@@ -604,7 +603,8 @@ impl Runner {
     fn read(&mut self, sys: &System, i: usize) -> Result<()> {
         let x = &self.exchange[i];
         if !x.out_vrs.is_empty() {
-            let values = &mut self.values[x.out..x.out + x.out_vrs.len()];
+            let start = self.offset[i];
+            let values = &mut self.values[start..start + x.out_vrs.len()];
             self.slaves[i].get_real(&x.out_vrs, values)?;
         }
         if x.discrete {
