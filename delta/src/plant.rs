@@ -248,6 +248,9 @@ pub struct CheckedConfiguration {
     valid: bool,
     geometry: Geometry,
     configuration: Configuration,
+    /// Scratch of the RK4 stages' configurations (no meaning between steps; kept here so that
+    /// a step does not clear 400 bytes each time).
+    stage: Configuration,
 }
 
 impl Default for CheckedConfiguration {
@@ -256,6 +259,7 @@ impl Default for CheckedConfiguration {
             valid: false,
             geometry: Geometry::default(),
             configuration: Configuration::zeroed(),
+            stage: Configuration::zeroed(),
         }
     }
 }
@@ -423,6 +427,7 @@ impl Plant {
             tau,
             start,
             &mut checked.configuration,
+            &mut checked.stage,
         )?;
         checked.geometry = params.geometry;
         checked.valid = true;
@@ -505,7 +510,8 @@ impl Plant {
 /// [`Plant::integrate`] with the torque `tau` held, for [`Plant::do_step`]: the same operations
 /// in the same order (so the same bits), with the configurations written in place. `buffer`
 /// holds the configuration of `state` when `start` is true (the first stage uses it), and
-/// receives the configuration of the end state, computed by its check.
+/// receives the configuration of the end state, computed by its check; `stage` is scratch for
+/// the configurations of the other stages.
 #[allow(clippy::too_many_arguments)]
 fn integrate_held(
     dynamics: &Dynamics,
@@ -516,6 +522,7 @@ fn integrate_held(
     tau: Vector3<f64>,
     start: bool,
     buffer: &mut Configuration,
+    stage: &mut Configuration,
 ) -> Result<PlantState, PlantError> {
     let kinematics = &dynamics.kinematics;
     let f = |c: &Configuration, qd: &Vector3<f64>| {
@@ -533,7 +540,6 @@ fn integrate_held(
     let sixth = dt / 6.0;
     let mut q = Vector3::from(state.q);
     let mut qd = Vector3::from(state.qd);
-    let mut stage = Configuration::zeroed();
     let mut have_start = start;
     for _ in 0..n {
         if !have_start {
@@ -543,16 +549,16 @@ fn integrate_held(
         let a1 = f(buffer, &qd)?;
         let q2 = q + qd * half;
         let v2 = qd + a1 * half;
-        configuration(&q2, &mut stage)?;
-        let a2 = f(&stage, &v2)?;
+        configuration(&q2, stage)?;
+        let a2 = f(stage, &v2)?;
         let q3 = q + v2 * half;
         let v3 = qd + a2 * half;
-        configuration(&q3, &mut stage)?;
-        let a3 = f(&stage, &v3)?;
+        configuration(&q3, stage)?;
+        let a3 = f(stage, &v3)?;
         let q4 = q + v3 * dt;
         let v4 = qd + a3 * dt;
-        configuration(&q4, &mut stage)?;
-        let a4 = f(&stage, &v4)?;
+        configuration(&q4, stage)?;
+        let a4 = f(stage, &v4)?;
         q += (qd + (v2 + v3) * 2.0 + v4) * sixth;
         qd += (a1 + (a2 + a3) * 2.0 + a4) * sixth;
     }

@@ -58,18 +58,30 @@ impl Controller {
 
     /// Output `i` (0..6: tau_1..3, U_1..3): the held value, or in Initialization Mode the
     /// law at the current inputs with I = 0.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn output(&self, i: usize) -> ModelResult<f64> {
-        let pick = |o: &ControllerOutputs| if i < 3 { o.tau[i] } else { o.u[i - 3] };
         if self.initialized {
-            Ok(pick(&self.held))
+            Ok(pick(&self.held, i))
         } else {
-            self.core
-                .evaluate(&self.inputs)
-                .map(|o| pick(&o))
-                .map_err(|e| ModelError::error(e.to_string()))
+            self.initial_output(i)
         }
     }
+
+    /// [`Controller::output`] in Initialization Mode: the law at the current inputs, I = 0.
+    #[cold]
+    #[inline(never)]
+    fn initial_output(&self, i: usize) -> ModelResult<f64> {
+        self.core
+            .evaluate(&self.inputs)
+            .map(|o| pick(&o, i))
+            .map_err(|e| ModelError::error(e.to_string()))
+    }
+}
+
+/// Output `i` of `[tau_1..3, U_1..3]`.
+#[inline(always)]
+fn pick(o: &ControllerOutputs, i: usize) -> f64 {
+    if i < 3 { o.tau[i] } else { o.u[i - 3] }
 }
 
 impl Fmi2Model for Controller {

@@ -68,13 +68,9 @@ pub(super) unsafe fn call<M: Fmi2Model>(
     let name = function.c_name();
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         if inst.logger.is_enabled(Category::Calls) {
-            inst.logger.log(
-                Fmi2Status::Ok,
-                Category::Calls,
-                &format!("{name}({})", args()),
-            );
+            log_call(inst, name, args());
         }
-        if inst.poisoned
+        let poisoned = inst.poisoned
             && !matches!(
                 function,
                 Function::Reset
@@ -83,59 +79,101 @@ pub(super) unsafe fn call<M: Fmi2Model>(
                     | Function::SetFmuState
                     | Function::DeSerializeFmuState
                     | Function::FreeFmuState
-            )
-        {
-            return Err(Failure::error(format!(
-                "{name}: the instance was poisoned by an internal error; only fmi2Reset, \
-                 fmi2SetFMUstate and fmi2FreeInstance are possible"
-            )));
-        }
-        if !inst.state.is_in(allowed(function)) {
-            return Err(Failure::error(format!(
-                "{name} is not allowed in state {} (FMI 2.0 state machine)",
-                inst.state.name()
-            )));
-        }
-        if function.is_model_exchange_only() && inst.interface != Interface::ModelExchange {
-            return Err(Failure::error(format!(
-                "{name} is a Model Exchange function, this instance is Co-Simulation"
-            )));
-        }
-        if function.is_co_simulation_only() && inst.interface != Interface::CoSimulation {
-            return Err(Failure::error(format!(
-                "{name} is a Co-Simulation function, this instance is Model Exchange"
-            )));
+            );
+        let wrong_interface = (function.is_model_exchange_only()
+            && inst.interface != Interface::ModelExchange)
+            || (function.is_co_simulation_only() && inst.interface != Interface::CoSimulation);
+        if poisoned || wrong_interface || !inst.state.is_in(allowed(function)) {
+            return Err(refusal(inst, function, name, poisoned));
         }
         body(inst)
     }));
     match outcome {
         Ok(Ok(status)) => status,
-        Ok(Err(failure)) => {
-            let message = if failure.message.starts_with(name) {
-                failure.message
-            } else {
-                format!("{name}: {}", failure.message)
-            };
-            inst.logger.status(failure.status, &message);
-            if failure.status >= Fmi2Status::Error {
-                inst.state = State::Error;
-            }
-            failure.status
-        }
-        Err(payload) => {
-            inst.poisoned = true;
-            inst.state = State::Error;
-            let message = format!(
-                "{name}: internal error (panic): {}",
-                panic_message(&*payload)
-            );
-            // The logger itself cannot panic on a valid message; guard it anyway.
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                inst.logger.status(Fmi2Status::Error, &message)
-            }));
-            Fmi2Status::Error
-        }
+        Ok(Err(failure)) => failed(inst, name, failure),
+        Err(payload) => panicked(inst, name, payload),
     }
+}
+
+/// Logs a call with its arguments (category `logCalls`).
+#[cold]
+#[inline(never)]
+fn log_call<M: Fmi2Model>(inst: &Instance<M>, name: &str, args: String) {
+    inst.logger
+        .log(Fmi2Status::Ok, Category::Calls, &format!("{name}({args})"));
+}
+
+/// Why [`call`] refuses `function` before its body runs: the instance is poisoned, the
+/// function is not allowed in the current state, or it belongs to the other interface (in
+/// this order of precedence).
+#[cold]
+#[inline(never)]
+fn refusal<M: Fmi2Model>(
+    inst: &Instance<M>,
+    function: Function,
+    name: &str,
+    poisoned: bool,
+) -> Failure {
+    if poisoned {
+        return Failure::error(format!(
+            "{name}: the instance was poisoned by an internal error; only fmi2Reset, \
+             fmi2SetFMUstate and fmi2FreeInstance are possible"
+        ));
+    }
+    if !inst.state.is_in(allowed(function)) {
+        return Failure::error(format!(
+            "{name} is not allowed in state {} (FMI 2.0 state machine)",
+            inst.state.name()
+        ));
+    }
+    if function.is_model_exchange_only() {
+        Failure::error(format!(
+            "{name} is a Model Exchange function, this instance is Co-Simulation"
+        ))
+    } else {
+        Failure::error(format!(
+            "{name} is a Co-Simulation function, this instance is Model Exchange"
+        ))
+    }
+}
+
+/// A call that failed: logs why, and an error puts the instance in the error state. Out of
+/// line, so that the success path of [`call`] stays short.
+#[cold]
+#[inline(never)]
+fn failed<M: Fmi2Model>(inst: &mut Instance<M>, name: &str, failure: Failure) -> Fmi2Status {
+    let message = if failure.message.starts_with(name) {
+        failure.message
+    } else {
+        format!("{name}: {}", failure.message)
+    };
+    inst.logger.status(failure.status, &message);
+    if failure.status >= Fmi2Status::Error {
+        inst.state = State::Error;
+    }
+    failure.status
+}
+
+/// A call whose body panicked: the instance is poisoned (only reset and free work) and the
+/// panic's message logged.
+#[cold]
+#[inline(never)]
+fn panicked<M: Fmi2Model>(
+    inst: &mut Instance<M>,
+    name: &str,
+    payload: Box<dyn std::any::Any + Send>,
+) -> Fmi2Status {
+    inst.poisoned = true;
+    inst.state = State::Error;
+    let message = format!(
+        "{name}: internal error (panic): {}",
+        panic_message(&*payload)
+    );
+    // The logger itself cannot panic on a valid message; guard it anyway.
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        inst.logger.status(Fmi2Status::Error, &message)
+    }));
+    Fmi2Status::Error
 }
 
 /// Reads a C string argument; `None` if null or not UTF-8.
@@ -160,9 +198,7 @@ pub(super) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> CallRe
         return Ok(&[]);
     }
     if ptr.is_null() {
-        return Err(Failure::error(format!(
-            "argument {what} is NULL but its count is {n}"
-        )));
+        return Err(null_array(what, n));
     }
     // SAFETY: non-null and, per contract, valid for `n` reads.
     Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
@@ -182,12 +218,18 @@ pub(super) unsafe fn slice_mut<'a, T>(
         return Ok(&mut []);
     }
     if ptr.is_null() {
-        return Err(Failure::error(format!(
-            "argument {what} is NULL but its count is {n}"
-        )));
+        return Err(null_array(what, n));
     }
     // SAFETY: non-null and, per contract, valid for `n` writes.
     Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+}
+
+/// The failure of a NULL array argument `what` with a count of `n` (out of line: the checks
+/// above stay two instructions).
+#[cold]
+#[inline(never)]
+fn null_array(what: &str, n: usize) -> Failure {
+    Failure::error(format!("argument {what} is NULL but its count is {n}"))
 }
 
 /// A writable single output argument.
