@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Fuzzes the C ABI of every FMU and the .fis reader (cargo-fuzz targets in fuzz/: controller_api, plant_api,
-# trajectory_api, fis_reader), starting from the checked-in corpus fuzz/corpus/<target>/ (new inputs go to a
+# Fuzzes the C ABI of every FMU and the .fis reader (cargo-fuzz targets in fuzz/: controller_api,
+# plant_api, trajectory_api, events_api (the test-only Model Exchange FMU), fis_reader), starting
+# from the checked-in corpus fuzz/corpus/<target>/ (new inputs go to a
 # scratch folder, so the checked-in corpus stays small). Installs the nightly toolchain and
 # cargo-fuzz if missing. Fails if a target finds a crash; libFuzzer leaves it in
 # fuzz/artifacts/<target>/.
@@ -19,14 +20,14 @@ SECONDS_PER_TARGET=60
 RUNS=""
 SANITIZER=address
 JOBS=1
-TARGETS=(controller_api plant_api trajectory_api fis_reader)
+TARGETS=(controller_api plant_api trajectory_api events_api fis_reader)
 while [ "$#" -gt 0 ]; do
     case "$1" in
         --runs) RUNS="$2"; shift 2 ;;
         --sanitizer) SANITIZER="$2"; shift 2 ;;
         --jobs) JOBS="$2"; shift 2 ;;
         --targets) read -r -a TARGETS <<<"$2"; shift 2 ;;
-        -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
         -*) echo "fuzz: unknown option $1 (see --help)" >&2; exit 2 ;;
         *) SECONDS_PER_TARGET="$1"; shift ;;
     esac
