@@ -15,6 +15,10 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
+# Cargo's build folder: $CARGO_TARGET_DIR (relative to the workspace, as cargo takes it here)
+# or target/.
+TARGET_DIR="${CARGO_TARGET_DIR:-target}"
+case "$TARGET_DIR" in /*) ;; *) TARGET_DIR="$ROOT/$TARGET_DIR" ;; esac
 PACKED=0
 CYCLES=1000
 RANDOM_CALLS="${RANDOM_CALLS:-5000}"
@@ -58,7 +62,7 @@ if [ "$PACKED" = 1 ]; then
     scripts/setup.sh
     cargo run --release -q -p fmu-pack -- "$ROOT/target/fmu"
 fi
-DRIVER="$ROOT/target/release/fmi2-leak-check"
+DRIVER="$TARGET_DIR/release/fmi2-leak-check"
 
 failed=()
 summary=()
@@ -66,7 +70,7 @@ for id in "${FMUS[@]}"; do
     if [ "$PACKED" = 1 ]; then
         args=(--fmu "$ROOT/target/fmu/$id.fmu")
     else
-        args=(--library "$ROOT/target/release/lib$id.so" --model-description "$ROOT/modelDescription/$id.xml")
+        args=(--library "$TARGET_DIR/release/lib$id.so" --model-description "$ROOT/modelDescription/$id.xml")
     fi
     log="$(mktemp)"
     echo "== leaks: $id, $CYCLES cycles per interface, $RANDOM_CALLS random calls, under valgrind"

@@ -7,6 +7,10 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
+# Cargo's build folder: $CARGO_TARGET_DIR (relative to the workspace, as cargo takes it here)
+# or target/.
+TARGET_DIR="${CARGO_TARGET_DIR:-target}"
+case "$TARGET_DIR" in /*) ;; *) TARGET_DIR="$ROOT/$TARGET_DIR" ;; esac
 
 scripts/setup.sh
 
@@ -28,4 +32,4 @@ scripts/leaks.sh --packed 1000
 echo "== fuzz (AddressSanitizer, ${FUZZ_SECONDS:=20} s per target)"
 scripts/fuzz.sh --jobs 2 "$FUZZ_SECONDS"
 echo "== pytest (fmpy)"
-FMU_DIR="$ROOT/target/fmu" FMU_TEST_DIR="$ROOT/target/fmu-test" MASTER_BIN="$ROOT/target/release/master" FIS_BATCH_BIN="$ROOT/target/release/examples/fis_batch" .venv/bin/python -m pytest tests -q -p no:cacheprovider
+FMU_DIR="$ROOT/target/fmu" FMU_TEST_DIR="$ROOT/target/fmu-test" MASTER_BIN="$TARGET_DIR/release/master" FIS_BATCH_BIN="$TARGET_DIR/release/examples/fis_batch" .venv/bin/python -m pytest tests -q -p no:cacheprovider
