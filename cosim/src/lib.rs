@@ -7,6 +7,7 @@
 //! Jacobi stepping and recording ([`runner`]). The master's experiments and the packer's
 //! cross-check runs are built on it.
 pub mod error;
+mod file;
 pub mod fmu;
 pub mod logcapture;
 pub mod me;
