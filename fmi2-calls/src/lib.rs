@@ -36,3 +36,32 @@ pub fn run_in_process<M: fmi2_export::Fmi2Model>(
     let facts = ModelFacts::of::<M>();
     CallRunner::new(&functions, &facts, source).run(max_calls)
 }
+
+/// More calls than any fuzz input of the corpus' size decides (the bound of [`fuzz_api_target!`]).
+pub const FUZZ_MAX_CALLS: u64 = 10_000;
+
+/// The body of a cargo-fuzz target for the whole FMI 2.0 API of `$model` (the crate's
+/// `#![no_main]` and a dependency on `libfuzzer-sys` are the target's): the fuzzer's bytes decide
+/// a call sequence ([`FuzzBytes`], the generator the replay tests use), run through the layer's
+/// in-process functions; a broken property panics, which libFuzzer reports as a crash naming
+/// `$name`.
+#[macro_export]
+macro_rules! fuzz_api_target {
+    ($model:ty, $name:literal) => {
+        /// The facts of the model, computed once (its GUID takes a render of the XML).
+        fn facts() -> &'static $crate::ModelFacts {
+            static FACTS: ::std::sync::OnceLock<$crate::ModelFacts> = ::std::sync::OnceLock::new();
+            FACTS.get_or_init($crate::ModelFacts::of::<$model>)
+        }
+
+        ::libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+            let functions = $crate::Fmi2Functions::in_process::<$model>();
+            if let Err(violation) =
+                $crate::CallRunner::new(&functions, facts(), $crate::FuzzBytes::new(data))
+                    .run($crate::FUZZ_MAX_CALLS)
+            {
+                panic!("{}: {violation}", $name);
+            }
+        });
+    };
+}

@@ -3,25 +3,4 @@
 //! in-process functions; a broken property panics, which libFuzzer reports as a crash.
 #![no_main]
 
-use std::sync::OnceLock;
-
-use fmi2_calls::{CallRunner, Fmi2Functions, FuzzBytes, ModelFacts};
-use libfuzzer_sys::fuzz_target;
-
-/// More calls than any input of the corpus' size decides.
-const MAX_CALLS: u64 = 10_000;
-
-/// The facts of the model, computed once (its GUID takes a render of the XML).
-fn facts() -> &'static ModelFacts {
-    static FACTS: OnceLock<ModelFacts> = OnceLock::new();
-    FACTS.get_or_init(ModelFacts::of::<delta_trajectory::DeltaTrajectory>)
-}
-
-fuzz_target!(|data: &[u8]| {
-    let functions = Fmi2Functions::in_process::<delta_trajectory::DeltaTrajectory>();
-    if let Err(violation) =
-        CallRunner::new(&functions, facts(), FuzzBytes::new(data)).run(MAX_CALLS)
-    {
-        panic!("delta_trajectory: {violation}");
-    }
-});
+fmi2_calls::fuzz_api_target!(delta_trajectory::DeltaTrajectory, "delta_trajectory");
