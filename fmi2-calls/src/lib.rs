@@ -37,7 +37,8 @@ pub fn run_in_process<M: fmi2_export::Fmi2Model>(
     CallRunner::new(&functions, &facts, source).run(max_calls)
 }
 
-/// More calls than any fuzz input of the corpus' size decides (the bound of [`fuzz_api_target!`]).
+/// More calls than any fuzz input of the corpus' size decides: the bound of
+/// [`fuzz_api_target!`] and of the replay of the corpus in this crate's tests.
 pub const FUZZ_MAX_CALLS: u64 = 10_000;
 
 /// The body of a cargo-fuzz target for the whole FMI 2.0 API of `$model` (the crate's

@@ -2,16 +2,7 @@
 //! `events`, in-process (one test binary per FMU: each links one FMU crate and so one set of
 //! `fmi2*` symbols).
 
-use events::Events;
-
+#[macro_use]
 mod replay;
 
-#[test]
-fn random_calls_hold_the_fmi_properties_events() {
-    replay::replay::<Events>("events");
-}
-
-#[test]
-fn fuzz_corpus_inputs_hold_the_fmi_properties_events() {
-    replay::corpus::<Events>("events_api");
-}
+replay_tests!(events::Events, "events", "events_api");

@@ -39,7 +39,8 @@ pub fn replay<M: Fmi2Model>(name: &str) {
 }
 
 /// Runs every input of the checked-in fuzz corpus `fuzz/corpus/<target>/` (regression inputs
-/// included) against `M`, on stable Rust, without sanitizers.
+/// included) against `M`, on stable Rust, without sanitizers, with the fuzz targets' bound of
+/// calls.
 pub fn corpus<M: Fmi2Model>(target: &str) {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../fuzz/corpus")
@@ -49,10 +50,29 @@ pub fn corpus<M: Fmi2Model>(target: &str) {
     for entry in entries {
         let path = entry.expect("corpus entry").path();
         let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        if let Err(violation) = run_in_process::<M>(fmi2_calls::FuzzBytes::new(&data), 10_000) {
+        if let Err(violation) = run_in_process::<M>(
+            fmi2_calls::FuzzBytes::new(&data),
+            fmi2_calls::FUZZ_MAX_CALLS,
+        ) {
             panic!("{}: {violation}", path.display());
         }
         inputs += 1;
     }
     assert!(inputs > 0, "{} is empty", dir.display());
+}
+
+/// The two replay tests of one FMU's test binary: `replay_tests!(Model, "model_identifier",
+/// "fuzz_target")`.
+macro_rules! replay_tests {
+    ($model:ty, $name:literal, $target:literal) => {
+        #[test]
+        fn random_calls_hold_the_fmi_properties() {
+            replay::replay::<$model>($name);
+        }
+
+        #[test]
+        fn fuzz_corpus_inputs_hold_the_fmi_properties() {
+            replay::corpus::<$model>($target);
+        }
+    };
 }
