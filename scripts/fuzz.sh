@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Fuzzes the C ABI of every FMU and the .fis reader (cargo-fuzz targets in fuzz/: controller_api,
-# plant_api, trajectory_api, events_api (the test-only Model Exchange FMU), fis_reader), starting
+# Fuzzes the C ABI of every FMU and the .fis reader (every cargo-fuzz target of fuzz/Cargo.toml:
+# one per FMU, the test-only Model Exchange FMU events included, and fis_reader), starting
 # from the checked-in corpus fuzz/corpus/<target>/ (new inputs go to a
 # scratch folder, so the checked-in corpus stays small). Installs the nightly toolchain and
 # cargo-fuzz if missing. Fails if a target finds a crash; libFuzzer leaves it in
@@ -12,7 +12,7 @@
 #   --sanitizer S        address (default: catches invalid memory access in the unsafe FMI layer)
 #                        or none (about 5 to 10 times the executions per second, for volume)
 #   --jobs J             fuzz J targets at once (default 1; at most one per core is useful)
-#   --targets "A B"      a subset of the targets
+#   --targets "A B"      a subset of the targets (default: all of fuzz/Cargo.toml)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
@@ -20,7 +20,8 @@ SECONDS_PER_TARGET=60
 RUNS=""
 SANITIZER=address
 JOBS=1
-TARGETS=(controller_api plant_api trajectory_api events_api fis_reader)
+# Default: every target of fuzz/Cargo.toml (`cargo fuzz list`, once cargo-fuzz is there).
+TARGETS=()
 while [ "$#" -gt 0 ]; do
     case "$1" in
         --runs) RUNS="$2"; shift 2 ;;
@@ -58,6 +59,13 @@ if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
 fi
 
 cd "$ROOT/fuzz"
+if [ "${#TARGETS[@]}" -eq 0 ]; then
+    mapfile -t TARGETS < <(cargo +nightly fuzz list)
+    if [ "${#TARGETS[@]}" -eq 0 ]; then
+        echo "fuzz: cargo fuzz list found no target in fuzz/Cargo.toml" >&2
+        exit 1
+    fi
+fi
 # One build folder per sanitizer, so campaigns with both can run side by side.
 BUILD=(-O -s "$SANITIZER" --target-dir "$ROOT/fuzz/target/$SANITIZER")
 echo "== fuzz: build (nightly, sanitizer $SANITIZER, optimized)"
