@@ -7,7 +7,8 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 command -v valgrind >/dev/null || { echo "valgrind is missing: apt-get install valgrind" >&2; exit 1; }
 cargo build --release -q -p fmu-controller --example abi_count -p fmu-plant --example plant_count
-EX="${CARGO_TARGET_DIR:-$ROOT/target}/release/examples"
+. "$ROOT/scripts/target_dir.sh"
+EX="$TARGET_DIR/release/examples"
 N=20000
 count() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 >/dev/null | sed -n 's/.*Collected : \([0-9]*\).*/\1/p'; }
 per_step() { local a b; a=$(count "$1" 0 ${2:-}); b=$(count "$1" "$N" ${2:-}); echo $(( (b - a) / N )); }

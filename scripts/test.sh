@@ -7,10 +7,7 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
-# Cargo's build folder: $CARGO_TARGET_DIR (relative to the workspace, as cargo takes it here)
-# or target/.
-TARGET_DIR="${CARGO_TARGET_DIR:-target}"
-case "$TARGET_DIR" in /*) ;; *) TARGET_DIR="$ROOT/$TARGET_DIR" ;; esac
+. "$ROOT/scripts/target_dir.sh"
 
 scripts/setup.sh
 
