@@ -564,23 +564,41 @@ macro_rules! variables {
                 }
             }
 
-            /// [`Self::get`] by value reference.
+            /// [`Self::get`] by value reference: one `match` on `vr` itself (a single jump
+            /// table, no lookup of the variant first: this runs once per value of every
+            /// `fmi2Get*` call).
             #[inline]
+            #[allow(non_upper_case_globals)]
             pub fn get_vr<T: $crate::vars::Value>(
                 model: &mut $model,
                 vr: u32,
             ) -> $crate::ModelResult<T> {
-                Self::from_vr(vr).ok_or_else(|| $crate::vars::bind::unknown(vr))?.get(model)
+                $(const $variant: u32 = $name::$variant as u32;)+
+                match vr {
+                    $($variant => $crate::vars::bind::convert(
+                        $crate::__fmi2_binding!(get model; $($binding)+),
+                        &Self::VARIABLES[$variant as usize],
+                    ),)+
+                    _ => Err($crate::vars::bind::unknown(vr)),
+                }
             }
 
-            /// [`Self::set`] by value reference.
+            /// [`Self::set`] by value reference, as [`Self::get_vr`] one `match` on `vr`.
             #[inline]
+            #[allow(non_upper_case_globals)]
             pub fn set_vr<T: $crate::vars::Value>(
                 model: &mut $model,
                 vr: u32,
                 value: T,
             ) -> $crate::ModelResult {
-                Self::from_vr(vr).ok_or_else(|| $crate::vars::bind::unknown(vr))?.set(model, value)
+                $(const $variant: u32 = $name::$variant as u32;)+
+                match vr {
+                    $($variant => {
+                        let spec = &Self::VARIABLES[$variant as usize];
+                        $crate::__fmi2_binding!(set model, value, spec; $($binding)+)
+                    })+
+                    _ => Err($crate::vars::bind::unknown(vr)),
+                }
             }
         }
     };

@@ -400,6 +400,15 @@ fn null_pointers_unknown_references_and_bad_values_are_errors_with_messages() {
             ("variable \"u\": value inf is not finite", |c| {
                 fmi2SetReal(c, [VR_U].as_ptr(), 1, [f64::INFINITY].as_ptr())
             }),
+            // the message names the first value that is not finite, wherever it is in the list
+            ("variable \"T\": value -inf is not finite", |c| {
+                fmi2SetReal(
+                    c,
+                    [VR_U, VR_T, VR_U].as_ptr(),
+                    3,
+                    [1.0, f64::NEG_INFINITY, f64::NAN].as_ptr(),
+                )
+            }),
             ("variable \"T\": T must be positive", |c| {
                 fmi2SetReal(c, [VR_T].as_ptr(), 1, [-1.0].as_ptr())
             }),

@@ -82,22 +82,33 @@ pub unsafe fn get_real<M: Fmi2Model>(
                 inst.model
                     .get_reals(vrs, values)
                     .map_err(|(i, e)| Failure::from(e).with_context::<M>(vrs[i]))?;
-                match values.iter().position(|x| !x.is_finite()) {
-                    None => Ok(Fmi2Status::Ok),
-                    Some(i) => Err(not_finite::<M>(vrs[i], values[i])),
+                if all_finite(values) {
+                    Ok(Fmi2Status::Ok)
+                } else {
+                    Err(not_finite::<M>(vrs, values))
                 }
             },
         )
     }
 }
 
-/// The failure of a Real value that is not finite, naming its variable.
+/// Whether every value is finite: one pass without an early exit, which the compiler turns
+/// into a few vector instructions (this runs on every value of every fmi2Get/SetReal).
+#[inline]
+fn all_finite(values: &[f64]) -> bool {
+    values.iter().fold(true, |finite, x| finite & x.is_finite())
+}
+
+/// The failure of the first Real value that is not finite, naming its variable.
 #[cold]
-fn not_finite<M: Fmi2Model>(vr: Fmi2ValueReference, x: f64) -> Failure {
+#[inline(never)]
+fn not_finite<M: Fmi2Model>(vrs: &[Fmi2ValueReference], values: &[f64]) -> Failure {
+    let i = values.iter().position(|x| !x.is_finite()).unwrap_or(0);
+    let x = values.get(i).copied().unwrap_or(f64::NAN);
     Failure::from(crate::ModelError::error(format!(
         "value {x:?} is not finite"
     )))
-    .with_context::<M>(vr)
+    .with_context::<M>(vrs.get(i).copied().unwrap_or(0))
 }
 
 getter!(
@@ -206,8 +217,8 @@ pub unsafe fn set_real<M: Fmi2Model>(
                 let vrs = slice(vr, nvr, "vr")?;
                 let values = slice(value, nvr, "value")?;
                 inst.check_reals(vrs, true)?;
-                if let Some(i) = values.iter().position(|x| !x.is_finite()) {
-                    return Err(not_finite::<M>(vrs[i], values[i]));
+                if !all_finite(values) {
+                    return Err(not_finite::<M>(vrs, values));
                 }
                 inst.model
                     .set_reals(vrs, values)
