@@ -91,15 +91,51 @@ impl std::fmt::Debug for System {
 impl System {
     /// Loads every FMU of `config` and resolves names, types and connections.
     pub fn new(config: SystemConfig) -> Result<Self> {
+        let fmus = config
+            .fmu
+            .iter()
+            .map(|f| FmuArchive::load(&f.name, &config.fmu_path(f)).map(Arc::new))
+            .collect::<Result<Vec<_>>>()?;
+        Self::resolve(config, fmus)
+    }
+
+    /// The same system recording only `columns` (names of its recorded columns, in this
+    /// order), on the FMUs already loaded: a run then reads and keeps no value that only the
+    /// other columns needed (an evaluation that scores three columns does not pay for
+    /// eighteen). Every FMU steps exactly as in this system.
+    pub fn recording(&self, columns: &[&str]) -> Result<Self> {
+        let mut config = self.config.clone();
+        let column_of = |r: &crate::system::RecordConfig| r.column.clone().unwrap_or(r.var.clone());
+        config.record = columns
+            .iter()
+            .map(|name| {
+                self.config
+                    .record
+                    .iter()
+                    .find(|r| column_of(r) == *name)
+                    .cloned()
+                    .ok_or_else(|| {
+                        Error::config(
+                            &self.config.origin.label,
+                            format!("the system records no column \"{name}\""),
+                        )
+                    })
+            })
+            .collect::<Result<_>>()?;
+        Self::resolve(config, self.fmus.clone())
+    }
+
+    /// Resolves names, types and connections of `config` on its loaded FMUs (`fmus[i]` is
+    /// the archive of `config.fmu[i]`).
+    fn resolve(config: SystemConfig, fmus: Vec<Arc<FmuArchive>>) -> Result<Self> {
         let origin = config.origin.label.clone();
         let bad = |m: String| Error::config(&origin, m);
-        let mut fmus = Vec::new();
-        let mut integration = Vec::new();
-        for f in &config.fmu {
-            let archive = FmuArchive::load(&f.name, &config.fmu_path(f))?;
-            integration.push(archive.integration(f)?);
-            fmus.push(Arc::new(archive));
-        }
+        let integration = config
+            .fmu
+            .iter()
+            .zip(&fmus)
+            .map(|(f, archive)| archive.integration(f))
+            .collect::<Result<Vec<_>>>()?;
         let index_of = |name: &str| config.fmu.iter().position(|f| f.name == name);
         // Sources are numbered per FMU and type while the system is read; once every source
         // is known, the Real ones take the first slots of the FMU, then the Integer, then the

@@ -1,5 +1,6 @@
 //! Runs the paper's closed loop N times, through the FMUs (`fmi`) or by direct library calls
-//! (`direct`), or the trajectory's samples alone (`trajectory`), for instruction counts under
+//! (`direct`), as a tuning evaluation scores it (`evaluate`: through the FMUs, the objectives'
+//! columns only), or the trajectory's samples alone (`trajectory`), for instruction counts under
 //! callgrind:
 //! `valgrind --tool=callgrind target/release/examples/loop_count fmi 3 target/fmu`.
 
@@ -21,6 +22,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let run = runner.run(&[], &mut |_, _| StepControl::Continue);
                 if let Some(e) = run.error {
                     return Err(e.into());
+                }
+            }
+        }
+        // A tuning evaluation: the paper's objectives of the default gains (alpha 0.5, Ku 44),
+        // as `master tune` scores a candidate, without the early stop.
+        "evaluate" => {
+            let system = Arc::new(System::new(master::paper_system::paper(dir.as_ref()))?);
+            let evaluator = master::experiments::evaluator::Evaluator::new(system, None)?;
+            let handles = master::experiments::ControllerHandles::new(&evaluator)?;
+            let settings = handles.fuzzy(Some(0.5), 44.0, [10.2423, 0.2419, 0.3440, 0.7715]);
+            for _ in 0..n {
+                let outcome = evaluator.evaluate(&settings);
+                if !outcome.complete {
+                    return Err(format!("the evaluation failed: {:?}", outcome.failure).into());
                 }
             }
         }
@@ -55,7 +70,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             println!("{sum}");
         }
-        other => return Err(format!("{other}: fmi, direct or trajectory").into()),
+        other => return Err(format!("{other}: fmi, evaluate, direct or trajectory").into()),
     }
     Ok(())
 }

@@ -20,18 +20,23 @@ pub struct ObjectiveColumns {
 }
 
 impl ObjectiveColumns {
+    /// The recorded columns the objectives read.
+    pub const NAMES: [&'static str; 9] = [
+        "q_1", "q_2", "q_3", "q_ref_1", "q_ref_2", "q_ref_3", "tau_1", "tau_2", "tau_3",
+    ];
+
     /// Finds `q_i`, `q_ref_i`, `tau_i` among `columns` (time first).
     pub fn find(columns: &[String]) -> Option<Self> {
-        let idx = |name: String| columns.iter().position(|c| *c == name);
+        let idx = |name: &str| columns.iter().position(|c| c == name);
         let mut out = ObjectiveColumns {
             q: [0; 3],
             q_ref: [0; 3],
             tau: [0; 3],
         };
         for i in 0..3 {
-            out.q[i] = idx(format!("q_{}", i + 1))?;
-            out.q_ref[i] = idx(format!("q_ref_{}", i + 1))?;
-            out.tau[i] = idx(format!("tau_{}", i + 1))?;
+            out.q[i] = idx(Self::NAMES[i])?;
+            out.q_ref[i] = idx(Self::NAMES[3 + i])?;
+            out.tau[i] = idx(Self::NAMES[6 + i])?;
         }
         Some(out)
     }

@@ -150,3 +150,44 @@ fn jacobi_applies_the_torque_one_step_later() {
     let cols = ObjectiveColumns::find(&j.columns).unwrap();
     assert!(objectives::max_error_after(&j, &cols, 0.5) < 0.05);
 }
+
+#[test]
+fn a_system_recording_fewer_columns_records_the_same_bits() {
+    let system = paper_system();
+    let full = Runner::new(Arc::clone(&system))
+        .unwrap()
+        .run(&[], &mut |_, _| StepControl::Continue);
+    // Out of the system's order, and without the columns that alone need x, y, z and U read.
+    let names = ["tau_2", "q_ref_1", "q_1"];
+    let fewer = Arc::new(system.recording(&names).unwrap());
+    assert_eq!(fewer.columns(), names);
+    let run = Runner::new(fewer)
+        .unwrap()
+        .run(&[], &mut |_, _| StepControl::Continue);
+    assert!(run.complete, "{:?}", run.error);
+    assert_eq!(run.columns, ["time", "tau_2", "q_ref_1", "q_1"]);
+    for name in run.columns.clone() {
+        assert_eq!(run.column(&name), full.column(&name), "column {name}");
+    }
+    let e = system.recording(&["q_1", "nope"]).unwrap_err().to_string();
+    assert!(e.contains("records no column \"nope\""), "{e}");
+}
+
+#[test]
+fn an_evaluation_scores_the_same_bits_as_the_fully_recorded_run() {
+    // The evaluator runs the system recording only the objectives' columns (docs/model.md 4.4).
+    let system = paper_system();
+    let evaluator = master::experiments::Evaluator::new(Arc::clone(&system), None).unwrap();
+    let h = master::experiments::ControllerHandles::new(&evaluator).unwrap();
+    let settings = h.fuzzy(Some(0.5), 44.0, [10.2423, 0.2419, 0.3440, 0.7715]);
+    let outcome = evaluator.evaluate(&settings);
+    let full = evaluator.simulate(&settings).unwrap();
+    assert_eq!(full.columns.len(), 19, "simulate records every column");
+    let c = ObjectiveColumns::find(&full.columns).unwrap();
+    let o = objectives::compute(&full, &c);
+    assert_eq!(outcome.objectives.f1.to_bits(), o.f1.to_bits());
+    assert_eq!(outcome.objectives.f2.to_bits(), o.f2.to_bits());
+    assert_eq!(outcome.objectives.rows, 4001);
+    let worst = objectives::max_error_after(&full, &c, f64::NEG_INFINITY);
+    assert_eq!(outcome.max_abs_error.to_bits(), worst.to_bits());
+}

@@ -48,7 +48,11 @@ pub struct Counters {
 /// system that records q_i, q_ref_i and tau_i) or a problem's ([`Evaluator::evaluate_problem`]).
 pub struct Evaluator {
     system: Arc<System>,
-    /// The paper's columns, if the system records them.
+    /// The system of the runs [`Evaluator::evaluate`] scores: for the paper's objectives in
+    /// this process, `system` recording only the nine columns they read (q_i, q_ref_i,
+    /// tau_i); else `system` itself.
+    scoring: Arc<System>,
+    /// The paper's columns in the runs of `scoring`, if it records them.
     columns: Option<ObjectiveColumns>,
     /// The paper's f1 early-stop limit, if the early stop is the paper's (for run identities).
     pub early_stop_f1: Option<f64>,
@@ -102,19 +106,26 @@ impl Evaluator {
     /// An evaluator of the paper's objectives on `system`, which must record q_i, q_ref_i and
     /// tau_i, stopping a run once its running ITAE passes `early_stop_f1`.
     pub fn new(system: Arc<System>, early_stop_f1: Option<f64>) -> Result<Self> {
-        let mut columns = vec!["time".to_string()];
-        columns.extend(system.columns().iter().cloned());
-        let columns = ObjectiveColumns::find(&columns).ok_or_else(|| {
-            Error::config(
+        if ObjectiveColumns::find(&run_columns(&system)).is_none() {
+            return Err(Error::config(
                 &system.config().origin.label,
                 "the system must record q_i, q_ref_i and tau_i (i = 1..3)",
-            )
-        })?;
+            ));
+        }
+        let isolation = isolate::for_system(&system)?;
+        // A worker process runs the system it was given, so isolated runs record everything.
+        let scoring = match isolation {
+            Some(_) => Arc::clone(&system),
+            None => Arc::new(system.recording(&ObjectiveColumns::NAMES)?),
+        };
+        let columns = ObjectiveColumns::find(&run_columns(&scoring))
+            .expect("the scoring system records the objectives' columns");
         let pairs: Vec<(usize, usize)> = (0..3).map(|i| (columns.q[i], columns.q_ref[i])).collect();
         let early_stop = early_stop_f1.map(|limit| StopRule::itae_of_columns(&pairs, limit));
         Ok(Evaluator {
-            isolation: isolate::for_system(&system)?,
+            isolation,
             system,
+            scoring,
             columns: Some(columns),
             early_stop_f1,
             early_stop,
@@ -126,8 +137,7 @@ impl Evaluator {
     /// An evaluator of any problem on `system` ([`Evaluator::evaluate_problem`]), with the
     /// problem's early-stop rule.
     pub fn for_problem(system: Arc<System>, early_stop: Option<StopRule>) -> Result<Self> {
-        let mut columns = vec!["time".to_string()];
-        columns.extend(system.columns().iter().cloned());
+        let columns = run_columns(&system);
         if let Some(rule) = &early_stop {
             rule.check_columns(columns.len())
                 .map_err(|e| Error::config(&system.config().origin.label, e))?;
@@ -135,6 +145,7 @@ impl Evaluator {
         Ok(Evaluator {
             isolation: isolate::for_system(&system)?,
             columns: ObjectiveColumns::find(&columns),
+            scoring: Arc::clone(&system),
             system,
             early_stop_f1: None,
             early_stop,
@@ -159,13 +170,13 @@ impl Evaluator {
         self.system.parameter(path)
     }
 
-    /// Runs `f` with this thread's runner of the system (created on first use).
-    fn with_runner<T>(&self, f: impl FnOnce(&mut Runner) -> T) -> Result<T> {
-        let key = Arc::as_ptr(&self.system) as usize;
+    /// Runs `f` with this thread's runner of `system` (created on first use).
+    fn with_runner<T>(&self, system: &Arc<System>, f: impl FnOnce(&mut Runner) -> T) -> Result<T> {
+        let key = Arc::as_ptr(system) as usize;
         RUNNERS.with(|cell| {
             let mut runners = cell.borrow_mut();
             if !runners.iter().any(|(k, _)| *k == key) {
-                runners.push((key, Runner::new(Arc::clone(&self.system))?));
+                runners.push((key, Runner::new(Arc::clone(system))?));
             }
             let (_, runner) = runners
                 .iter_mut()
@@ -218,16 +229,18 @@ impl Evaluator {
         }
     }
 
-    /// One run of `settings`, in process or in a worker, with the early stop `stop`.
+    /// One run of `settings` on `system` (this evaluator's `system` or `scoring`), in process
+    /// or in a worker, with the early stop `stop`.
     fn run(
         &self,
+        system: &Arc<System>,
         settings: &[(ParamHandle, ParamValue)],
         stop: Option<&StopRule>,
     ) -> Result<RunResult> {
         if let Some(isolation) = &self.isolation {
             return isolation.run(settings, stop);
         }
-        self.with_runner(|r| match stop {
+        self.with_runner(system, |r| match stop {
             Some(rule) => r.run(settings, &mut rule.observer()),
             None => r.run(settings, &mut |_, _| StepControl::Continue),
         })
@@ -235,18 +248,19 @@ impl Evaluator {
 
     /// The full recorded run of `settings` (no early stop).
     pub fn simulate(&self, settings: &[(ParamHandle, ParamValue)]) -> Result<RunResult> {
-        self.run(settings, None)
+        self.run(&self.system, settings, None)
     }
 
-    /// One counted evaluation run of `settings` with the evaluator's early stop: the run (or
-    /// `None` if it could not be made), why it failed if it did (an error, or an FMU that
-    /// ended it early), and the share of the communication points simulated.
+    /// One counted evaluation run of `settings` on `system` with the evaluator's early stop:
+    /// the run (or `None` if it could not be made), why it failed if it did (an error, or an
+    /// FMU that ended it early), and the share of the communication points simulated.
     fn counted_run(
         &self,
+        system: &Arc<System>,
         settings: &[(ParamHandle, ParamValue)],
     ) -> (Option<RunResult>, Option<String>, f64) {
-        let total_rows = self.system.config().n_steps() + 1;
-        let run = self.run(settings, self.early_stop.as_ref());
+        let total_rows = system.config().n_steps() + 1;
+        let run = self.run(system, settings, self.early_stop.as_ref());
         self.counters.evaluations.fetch_add(1, Ordering::Relaxed);
         let (run, failure) = match run {
             Err(e) => (None, Some(e.to_string())),
@@ -293,7 +307,7 @@ impl Evaluator {
         let Some(c) = self.columns else {
             return failed("the system does not record q_i, q_ref_i and tau_i (i = 1..3)".into());
         };
-        let (run, failure, fraction) = self.counted_run(settings);
+        let (run, failure, fraction) = self.counted_run(&self.scoring, settings);
         let Some(run) = run else {
             return failed(failure.unwrap_or_default());
         };
@@ -314,7 +328,7 @@ impl Evaluator {
         settings: &[(ParamHandle, ParamValue)],
         resolved: &Resolved,
     ) -> ProblemOutcome {
-        let (run, failure, fraction) = self.counted_run(settings);
+        let (run, failure, fraction) = self.counted_run(&self.system, settings);
         ProblemOutcome {
             measured: run
                 .as_ref()
@@ -326,6 +340,13 @@ impl Evaluator {
             rows: run.as_ref().map_or(0, RunResult::n_rows),
         }
     }
+}
+
+/// The columns of a run of `system`: `time`, then the recorded ones.
+fn run_columns(system: &System) -> Vec<String> {
+    let mut columns = vec!["time".to_string()];
+    columns.extend(system.columns().iter().cloned());
+    columns
 }
 
 /// The failure of a run that an FMU ended before the stop time: measures of a shorter run are
