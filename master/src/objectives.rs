@@ -83,16 +83,23 @@ impl ItaeAccumulator {
 
 /// Computes the objectives from the rows of `run` (complete or partial).
 pub fn compute(run: &RunResult, c: &ObjectiveColumns) -> Objectives {
+    compute_with_max_error(run, c).0
+}
+
+/// [`compute`] and, in the same pass over the rows, the largest |e_i,k| over the joints and
+/// all rows (what [`max_error_after`] gives with no lower time bound).
+pub fn compute_with_max_error(run: &RunResult, c: &ObjectiveColumns) -> (Objectives, f64) {
     let n_rows = run.n_rows();
     let mut f1 = [0.0f64; 3];
     let mut sq = [0.0f64; 3];
     let mut abs_tau = [0.0f64; 3];
+    let mut max_abs_error = 0.0f64;
     let mut prev: Option<&[f64]> = None;
-    for k in 0..n_rows {
-        let row = run.row(k);
+    for (k, row) in run.data.chunks_exact(run.columns.len().max(1)).enumerate() {
         for i in 0..3 {
             let e = row[c.q_ref[i]] - row[c.q[i]];
             sq[i] += e * e;
+            max_abs_error = max_abs_error.max(e.abs());
             if let Some(p) = prev {
                 let e0 = p[c.q_ref[i]] - p[c.q[i]];
                 f1[i] += 0.5 * (row[0] - p[0]) * (p[0] * e0.abs() + row[0] * e.abs());
@@ -104,12 +111,13 @@ pub fn compute(run: &RunResult, c: &ObjectiveColumns) -> Objectives {
         prev = Some(row);
     }
     let steps = n_rows.saturating_sub(1).max(1) as f64;
-    Objectives {
+    let objectives = Objectives {
         f1: f1.iter().sum(),
         f2: abs_tau.iter().map(|s| s / steps).sum(),
         rmse: std::array::from_fn(|i| (sq[i] / n_rows.max(1) as f64).sqrt()),
         rows: n_rows,
-    }
+    };
+    (objectives, max_abs_error)
 }
 
 /// The largest |e_i| over all joints at times >= `after` (s).

@@ -311,13 +311,14 @@ impl Evaluator {
         let Some(run) = run else {
             return failed(failure.unwrap_or_default());
         };
+        let (objectives, max_abs_error) = objectives::compute_with_max_error(&run, &c);
         Outcome {
-            objectives: objectives::compute(&run, &c),
+            objectives,
             complete: run.complete,
             stopped_early: run.stopped_by_observer,
             failure,
             fraction,
-            max_abs_error: objectives::max_error_after(&run, &c, f64::NEG_INFINITY),
+            max_abs_error,
         }
     }
 
