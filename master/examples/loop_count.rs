@@ -1,6 +1,6 @@
 //! Runs the paper's closed loop N times, through the FMUs (`fmi`) or by direct library calls
 //! (`direct`), as a tuning evaluation scores it (`evaluate`: through the FMUs, the objectives'
-//! columns only), or the trajectory's samples alone (`trajectory`), for instruction counts under
+//! columns only; `evaluate-stop` with the paper's early stop), or the trajectory's samples alone (`trajectory`), for instruction counts under
 //! callgrind:
 //! `valgrind --tool=callgrind target/release/examples/loop_count fmi 3 target/fmu`.
 
@@ -26,10 +26,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
         // A tuning evaluation: the paper's objectives of the default gains (alpha 0.5, Ku 44),
-        // as `master tune` scores a candidate, without the early stop.
-        "evaluate" => {
+        // as `master tune` scores a candidate, without the early stop (`evaluate`) or with the
+        // paper's (`evaluate-stop`: the running ITAE checked per row; these gains never stop).
+        "evaluate" | "evaluate-stop" => {
             let system = Arc::new(System::new(master::paper_system::paper(dir.as_ref()))?);
-            let evaluator = master::experiments::evaluator::Evaluator::new(system, None)?;
+            let stop = (which == "evaluate-stop").then_some(master::paper::LIMITS[0]);
+            let evaluator = master::experiments::evaluator::Evaluator::new(system, stop)?;
             let handles = master::experiments::ControllerHandles::new(&evaluator)?;
             let settings = handles.fuzzy(Some(0.5), 44.0, [10.2423, 0.2419, 0.3440, 0.7715]);
             for _ in 0..n {

@@ -7,6 +7,7 @@ mod common;
 use std::sync::Arc;
 
 use cosim::runner::{ParamValue, Runner, StepControl, System};
+use master::experiments::Evaluator;
 use master::objectives::{self, ItaeAccumulator, ObjectiveColumns};
 use master::problem::{self, Measure, Problem, Scale};
 
@@ -113,6 +114,8 @@ fn the_paper_problem_measures_f1_f2_and_the_largest_error_bit_for_bit() {
     let resolved = p.resolve(&system).unwrap();
     let system = Arc::new(system);
     let mut runner = Runner::new(Arc::clone(&system)).unwrap();
+    // The problem's evaluator, whose runs record only the columns the criteria read.
+    let evaluator = Evaluator::for_problem(Arc::clone(&system), &p, false).unwrap();
     let handle = |n: &str| system.parameter(&format!("controller.{n}")).unwrap();
     // The default gains, a good compromise, and aggressive gains that fail the f1 limit.
     for gains in [
@@ -133,6 +136,14 @@ fn the_paper_problem_measures_f1_f2_and_the_largest_error_bit_for_bit() {
         let run = runner.run(&set, &mut |_, _| StepControl::Continue);
         assert!(run.complete, "{:?}: {:?}", gains, run.error);
         compare(&p, &resolved, &run);
+        let scored = evaluator.evaluate_problem(&set);
+        assert_eq!(scored.rows, 4001);
+        let bits = |m: &problem::Measured| {
+            let all = m.objectives.iter().chain(&m.constraints);
+            all.map(|x| x.to_bits()).collect::<Vec<_>>()
+        };
+        let measured = scored.measured.expect("a complete run is measured");
+        assert_eq!(bits(&measured), bits(&resolved.measure(&run)), "{gains:?}");
 
         // The early stop stops on the same row as the hand-written ITAE accumulator.
         let columns = ObjectiveColumns::find(&run.columns).unwrap();

@@ -40,8 +40,6 @@ pub struct Prepared {
     pub problem: Problem,
     /// Its system, with the problem's signals recorded.
     pub system: Arc<System>,
-    /// Its criteria on that system's columns.
-    pub resolved: master::problem::Resolved,
 }
 
 /// Reads the problem at `path` and resolves it on the system `config` (with `--set` applied).
@@ -49,12 +47,10 @@ pub fn prepare(problem: Problem, config: SystemConfig) -> Result<Prepared> {
     let base = System::new(config)?;
     let config = problem.prepare(&base)?;
     let system = Arc::new(System::new(config)?);
-    let resolved = problem.resolve(&system)?;
-    Ok(Prepared {
-        problem,
-        system,
-        resolved,
-    })
+    // Refuses criteria the system cannot score before anything runs (each evaluator resolves
+    // them again on the columns its runs record).
+    problem.resolve(&system)?;
+    Ok(Prepared { problem, system })
 }
 
 /// Reads the problem file at `path` and prepares it on its system (the problem's own, else
@@ -97,13 +93,8 @@ impl Scoring {
     /// The scoring of `p`, with the problem's early stop when `early_stop`, and the parameters
     /// `fixed` (by `fmu.variable`).
     pub fn new(p: &Prepared, early_stop: bool, fixed: &[(&str, ParamValue)]) -> Result<Self> {
-        let stop = if early_stop {
-            p.resolved.stop_rule(&p.problem)
-        } else {
-            None
-        };
-        let tuning = Evaluator::for_problem(Arc::clone(&p.system), stop)?;
-        let post = Evaluator::for_problem(Arc::clone(&p.system), None)?;
+        let tuning = Evaluator::for_problem(Arc::clone(&p.system), &p.problem, early_stop)?;
+        let post = Evaluator::for_problem(Arc::clone(&p.system), &p.problem, false)?;
         let fixed_text = fixed.iter().map(|(v, x)| format!("{v}={x:?}")).collect();
         let fixed = fixed
             .iter()
@@ -122,12 +113,12 @@ impl Scoring {
 
     /// The fitness of the search (with the early stop).
     pub fn fitness<'a>(&'a self, p: &'a Prepared) -> Result<Fitness<'a>> {
-        Fitness::new(&p.problem, &p.resolved, &self.tuning, self.fixed.clone())
+        Fitness::new(&p.problem, &self.tuning, self.fixed.clone())
     }
 
     /// The fitness of the runs to the end after the search.
     pub fn post<'a>(&'a self, p: &'a Prepared) -> Result<Fitness<'a>> {
-        Fitness::new(&p.problem, &p.resolved, &self.post, self.fixed.clone())
+        Fitness::new(&p.problem, &self.post, self.fixed.clone())
     }
 
     /// What scores depend on: the problem on its system, the early stop and the fixed

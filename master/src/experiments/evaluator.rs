@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use crate::error::{Error, Result};
 use crate::isolate::{self, Isolation};
 use crate::objectives::{self, ObjectiveColumns, Objectives};
-use crate::problem::{Measured, Resolved, StopRule};
+use crate::problem::{Measured, Problem, Resolved, StopRule, recorded_column};
 use cosim::runner::{ParamHandle, ParamValue, RunResult, Runner, StepControl, System};
 
 /// One evaluation's outcome.
@@ -54,6 +54,8 @@ pub struct Evaluator {
     scoring: Arc<System>,
     /// The paper's columns in the runs of `scoring`, if it records them.
     columns: Option<ObjectiveColumns>,
+    /// A problem evaluator's criteria on the columns of `scoring`'s runs.
+    resolved: Option<Resolved>,
     /// The paper's f1 early-stop limit, if the early stop is the paper's (for run identities).
     pub early_stop_f1: Option<f64>,
     /// Stop a run as soon as this rule says so (the paper's: running ITAE above f1 <= 10).
@@ -127,6 +129,7 @@ impl Evaluator {
             system,
             scoring,
             columns: Some(columns),
+            resolved: None,
             early_stop_f1,
             early_stop,
             counters: Counters::default(),
@@ -134,18 +137,45 @@ impl Evaluator {
         })
     }
 
-    /// An evaluator of any problem on `system` ([`Evaluator::evaluate_problem`]), with the
-    /// problem's early-stop rule.
-    pub fn for_problem(system: Arc<System>, early_stop: Option<StopRule>) -> Result<Self> {
-        let columns = run_columns(&system);
+    /// An evaluator of `problem` on `system` ([`Evaluator::evaluate_problem`]), a system that
+    /// records the problem's signals ([`Problem::prepare`]), with the problem's early-stop
+    /// rule when `early_stop`. In this process its runs record only the columns the criteria
+    /// read (`system` itself runs for [`Evaluator::simulate`]).
+    pub fn for_problem(system: Arc<System>, problem: &Problem, early_stop: bool) -> Result<Self> {
+        let isolation = isolate::for_system(&system)?;
+        let scoring = match isolation {
+            Some(_) => Arc::clone(&system),
+            None => {
+                let config = system.config();
+                let names = problem
+                    .recorded_variables()
+                    .iter()
+                    .map(|v| {
+                        recorded_column(config, v).ok_or_else(|| {
+                            Error::config(&problem.origin, format!("\"{v}\" is not recorded"))
+                        })
+                    })
+                    .collect::<Result<Vec<_>>>()?;
+                let names: Vec<&str> = names.iter().map(String::as_str).collect();
+                Arc::new(system.recording(&names)?)
+            }
+        };
+        let resolved = problem.resolve(&scoring)?;
+        let early_stop = if early_stop {
+            resolved.stop_rule(problem)
+        } else {
+            None
+        };
+        let columns = run_columns(&scoring);
         if let Some(rule) = &early_stop {
             rule.check_columns(columns.len())
                 .map_err(|e| Error::config(&system.config().origin.label, e))?;
         }
         Ok(Evaluator {
-            isolation: isolate::for_system(&system)?,
+            isolation,
             columns: ObjectiveColumns::find(&columns),
-            scoring: Arc::clone(&system),
+            resolved: Some(resolved),
+            scoring,
             system,
             early_stop_f1: None,
             early_stop,
@@ -322,14 +352,21 @@ impl Evaluator {
         }
     }
 
-    /// Evaluates `settings` on the problem resolved as `resolved`: its criteria on the rows the
-    /// run recorded (`None` if the run failed), with the evaluator's early stop.
-    pub fn evaluate_problem(
-        &self,
-        settings: &[(ParamHandle, ParamValue)],
-        resolved: &Resolved,
-    ) -> ProblemOutcome {
-        let (run, failure, fraction) = self.counted_run(&self.system, settings);
+    /// Evaluates `settings` on the evaluator's problem ([`Evaluator::for_problem`]): its
+    /// criteria on the rows the run recorded (`None` if the run failed), with the evaluator's
+    /// early stop. An evaluator of the paper's objectives has no problem: the outcome is a
+    /// failure that says so.
+    pub fn evaluate_problem(&self, settings: &[(ParamHandle, ParamValue)]) -> ProblemOutcome {
+        let Some(resolved) = &self.resolved else {
+            return ProblemOutcome {
+                measured: None,
+                stopped_early: false,
+                failure: Some("this evaluator scores the paper's objectives, not a problem".into()),
+                fraction: 0.0,
+                rows: 0,
+            };
+        };
+        let (run, failure, fraction) = self.counted_run(&self.scoring, settings);
         ProblemOutcome {
             measured: run
                 .as_ref()

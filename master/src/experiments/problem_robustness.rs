@@ -93,7 +93,6 @@ pub fn run(
     }
     struct Case {
         evaluator: Evaluator,
-        resolved: crate::problem::Resolved,
         fixed: Vec<(ParamHandle, ParamValue)>,
     }
     let cases = scenarios
@@ -101,14 +100,12 @@ pub fn run(
         .map(|s| {
             let make = || -> Result<Case> {
                 let system = Arc::new(System::new(s.system(base)?)?);
-                let resolved = problem.resolve(&system)?;
                 let fixed = fixed
                     .iter()
                     .map(|(path, v)| Ok((system.parameter(path)?, *v)))
                     .collect::<Result<Vec<_>>>()?;
                 Ok(Case {
-                    evaluator: Evaluator::for_problem(system, None)?,
-                    resolved,
+                    evaluator: Evaluator::for_problem(system, problem, false)?,
                     fixed,
                 })
             };
@@ -126,12 +123,11 @@ pub fn run(
                 return None;
             }
             let case = &cases[s];
-            let fitness =
-                Fitness::new(problem, &case.resolved, &case.evaluator, case.fixed.clone()).ok()?;
+            let fitness = Fitness::new(problem, &case.evaluator, case.fixed.clone()).ok()?;
             let (name, x) = &points[p];
             let o = case
                 .evaluator
-                .evaluate_problem(&fitness.settings_of_values(x), &case.resolved);
+                .evaluate_problem(&fitness.settings_of_values(x));
             progress.inc(1);
             let measured = o.measured.filter(|m| m.is_finite() && o.failure.is_none());
             let failure = match (&o.failure, &measured) {

@@ -13,7 +13,7 @@ use super::Progress;
 use super::evaluator::{Evaluator, FailureReason};
 use super::score::{Scored, Statistics, Status};
 use crate::error::{Error, Result};
-use crate::problem::{Measured, Problem, Resolved};
+use crate::problem::{Measured, Problem};
 use cosim::runner::{ParamHandle, ParamValue, RunResult};
 
 /// The name of the chosen point that is best in the objective `objective` (its response files
@@ -53,18 +53,16 @@ pub struct Settings {
 /// A problem's fitness on one system: the candidate's parameter values set on top of `fixed`.
 pub struct Fitness<'a> {
     problem: &'a Problem,
-    resolved: &'a Resolved,
     evaluator: &'a Evaluator,
     handles: Vec<ParamHandle>,
     fixed: Vec<(ParamHandle, ParamValue)>,
 }
 
 impl<'a> Fitness<'a> {
-    /// The fitness of `problem` (resolved on the evaluator's system as `resolved`), with
-    /// parameters `fixed` set in every run before the candidate's.
+    /// The fitness of `problem` scored by `evaluator` (an [`Evaluator::for_problem`] of the
+    /// same problem), with parameters `fixed` set in every run before the candidate's.
     pub fn new(
         problem: &'a Problem,
-        resolved: &'a Resolved,
         evaluator: &'a Evaluator,
         fixed: Vec<(ParamHandle, ParamValue)>,
     ) -> Result<Self> {
@@ -75,7 +73,6 @@ impl<'a> Fitness<'a> {
             .collect::<Result<Vec<_>>>()?;
         Ok(Fitness {
             problem,
-            resolved,
             evaluator,
             handles,
             fixed,
@@ -116,9 +113,7 @@ impl<'a> Fitness<'a> {
 
     /// Scores the parameter values `x` by one closed loop.
     pub fn score_values(&self, x: &[f64]) -> Scored {
-        let o = self
-            .evaluator
-            .evaluate_problem(&self.settings_of_values(x), self.resolved);
+        let o = self.evaluator.evaluate_problem(&self.settings_of_values(x));
         let evaluation = self
             .problem
             .evaluation(o.measured.as_ref(), o.fraction, o.stopped_early);
@@ -346,7 +341,7 @@ pub fn finish(
         .par_iter()
         .map(|i| {
             post.evaluator
-                .evaluate_problem(&post.settings(&i.x), post.resolved)
+                .evaluate_problem(&post.settings(&i.x))
                 .measured
         })
         .collect();
