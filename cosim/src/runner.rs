@@ -105,14 +105,13 @@ impl System {
     /// eighteen). Every FMU steps exactly as in this system.
     pub fn recording(&self, columns: &[&str]) -> Result<Self> {
         let mut config = self.config.clone();
-        let column_of = |r: &crate::system::RecordConfig| r.column.clone().unwrap_or(r.var.clone());
         config.record = columns
             .iter()
             .map(|name| {
                 self.config
                     .record
                     .iter()
-                    .find(|r| column_of(r) == *name)
+                    .find(|r| r.column_name() == *name)
                     .cloned()
                     .ok_or_else(|| {
                         Error::config(
@@ -229,7 +228,7 @@ impl System {
         let mut record = Vec::new();
         for r in &config.record {
             record.push(source(&r.var, "recorded variable", &mut pending_of)?.0);
-            let column = r.column.clone().unwrap_or_else(|| r.var.clone());
+            let column = r.column_name().to_string();
             if column == "time" || columns.contains(&column) {
                 return Err(bad(format!(
                     "the recorded column \"{column}\" (of {}) is there twice (\"time\" is the \

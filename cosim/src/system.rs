@@ -226,6 +226,13 @@ pub struct RecordConfig {
     pub column: Option<String>,
 }
 
+impl RecordConfig {
+    /// The name of the recorded column: `column`, else `var`.
+    pub fn column_name(&self) -> &str {
+        self.column.as_deref().unwrap_or(&self.var)
+    }
+}
+
 /// A whole system.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -648,7 +648,7 @@ pub fn recorded_column(config: &SystemConfig, var: &str) -> Option<String> {
         .record
         .iter()
         .find(|r| r.var == var)
-        .map(|r| r.column.clone().unwrap_or_else(|| r.var.clone()))
+        .map(|r| r.column_name().to_string())
 }
 
 /// The unit of criterion `c` of a problem on the system `config`, for the axes of its figures:
