@@ -493,9 +493,39 @@ pub struct Runner {
     in_vals: Vec<f64>,
     /// Scratch for Integer and Boolean values read or set (fmi2Boolean is an integer).
     ints: Vec<i32>,
-    /// (column, position in `values`) recorded at `t_k` before any step.
-    record_at_tk: Vec<(usize, usize)>,
+    /// What is recorded at `t_k` before any step.
+    record_at_tk: Vec<Block>,
     fresh: bool,
+}
+
+/// Consecutive columns of a row filled from consecutive positions of [`Runner::values`]: an
+/// FMU's outputs read in one call usually land in neighbouring columns, so a row is filled by
+/// a few slice copies instead of one indexed copy per column.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Block {
+    column: usize,
+    at: usize,
+    len: usize,
+}
+
+/// The (column, position) pairs as blocks, neighbours merged, in the pairs' order.
+fn blocks(pairs: impl IntoIterator<Item = (usize, usize)>) -> Vec<Block> {
+    let mut out: Vec<Block> = Vec::new();
+    for (column, at) in pairs {
+        match out.last_mut() {
+            Some(b) if b.column + b.len == column && b.at + b.len == at => b.len += 1,
+            _ => out.push(Block { column, at, len: 1 }),
+        }
+    }
+    out
+}
+
+/// Copies the blocks from `values` into `row`.
+#[inline]
+fn fill(row: &mut [f64], values: &[f64], blocks: &[Block]) {
+    for b in blocks {
+        row[b.column..b.column + b.len].copy_from_slice(&values[b.at..b.at + b.len]);
+    }
 }
 
 /// What one FMU exchanges at each step, resolved once per runner.
@@ -513,8 +543,8 @@ struct Exchange {
     /// in [`Runner::values`].
     int_in: (Vec<u32>, Vec<usize>),
     bool_in: (Vec<u32>, Vec<usize>),
-    /// A sampled FMU: (column, position in `values`) recorded after its doStep.
-    record_sampled: Vec<(usize, usize)>,
+    /// A sampled FMU: what is recorded after its doStep.
+    record_sampled: Vec<Block>,
 }
 
 impl Runner {
@@ -547,10 +577,11 @@ impl Runner {
                         .any(|&n| n > 0),
                     int_in: int_in.iter().map(|&(vr, src)| (vr, at(src))).unzip(),
                     bool_in: bool_in.iter().map(|&(vr, src)| (vr, at(src))).unzip(),
-                    record_sampled: system.record_sampled[i]
-                        .iter()
-                        .map(|&(col, slot)| (col, offset[i] + slot))
-                        .collect(),
+                    record_sampled: blocks(
+                        system.record_sampled[i]
+                            .iter()
+                            .map(|&(col, slot)| (col, offset[i] + slot)),
+                    ),
                 }
             })
             .collect();
@@ -568,11 +599,7 @@ impl Runner {
             )
             .max()
             .unwrap_or(0);
-        let record_at_tk = system
-            .record_at_tk
-            .iter()
-            .map(|&(col, src)| (col, at(src)))
-            .collect();
+        let record_at_tk = blocks(system.record_at_tk.iter().map(|&(col, src)| (col, at(src))));
         Ok(Runner {
             system,
             slaves,
@@ -736,15 +763,11 @@ impl Runner {
     }
 
     fn record_at_tk(&self, row: &mut [f64]) {
-        for &(col, at) in &self.record_at_tk {
-            row[col] = self.values[at];
-        }
+        fill(row, &self.values, &self.record_at_tk);
     }
 
     fn record_sampled(&self, row: &mut [f64], fmu: usize) {
-        for &(col, at) in &self.exchange[fmu].record_sampled {
-            row[col] = self.values[at];
-        }
+        fill(row, &self.values, &self.exchange[fmu].record_sampled);
     }
 
     fn run_inner(
@@ -860,5 +883,37 @@ impl Runner {
             s.terminate()?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Block, blocks, fill};
+
+    #[test]
+    fn neighbouring_pairs_merge_into_blocks_and_fill_the_row_as_the_pairs_say() {
+        // columns 1-3 from values 4-6; column 7 from value 0; columns 8-9 from values 2-3 (column
+        // 8 follows column 7, but value 2 does not follow value 0); column 5 from value 9
+        let pairs = [(1, 4), (2, 5), (3, 6), (7, 0), (8, 2), (9, 3), (5, 9)];
+        let b = blocks(pairs);
+        let block = |column, at, len| Block { column, at, len };
+        assert_eq!(
+            b,
+            [
+                block(1, 4, 3),
+                block(7, 0, 1),
+                block(8, 2, 2),
+                block(5, 9, 1)
+            ]
+        );
+        let values: Vec<f64> = (0..10).map(|i| 10.0 + f64::from(i)).collect();
+        let mut row = vec![0.0; 10];
+        fill(&mut row, &values, &b);
+        let mut by_pair = vec![0.0; 10];
+        for (col, at) in pairs {
+            by_pair[col] = values[at];
+        }
+        assert_eq!(row, by_pair);
+        assert!(blocks([]).is_empty());
     }
 }
