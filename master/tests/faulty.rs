@@ -238,35 +238,44 @@ fn isolated_and_in_process_simulate_give_identical_csvs() {
 /// A small isolated tuning of the faulty loop; returns its summary. It runs with a temporary
 /// folder of its own, which must be empty at the end: the FMUs that the master and its workers
 /// (also those killed by a signal) unpacked are removed.
-fn tune(name: &str, parameters: &str, mode: &str) -> serde_json::Value {
+fn tune(name: &str, parameters: &str, mode: &[&str]) -> serde_json::Value {
     let dir = scratch(&format!("faulty-tune-{name}"));
     let system = faulty_system(&dir, parameters);
     let out = dir.join("out");
     let tmp = dir.join("tmp");
     std::fs::create_dir_all(&tmp).unwrap();
-    let o = common::master_command(
-        &[
-            "tune",
-            "--system",
-            system.to_str().unwrap(),
-            mode,
-            "--pop",
-            "8",
-            "--gen",
-            "2",
-            "--alpha",
-            "0.5",
-            "--ku",
-            "44",
-            "--threads",
-            "2",
-            "--quiet",
-        ],
-        &out,
-    )
-    .env("TMPDIR", &tmp)
-    .output()
-    .unwrap();
+    let mut args = vec!["tune", "--system", system.to_str().unwrap()];
+    args.extend(mode);
+    args.extend([
+        "--pop",
+        "8",
+        "--gen",
+        "2",
+        "--alpha",
+        "0.5",
+        "--ku",
+        "44",
+        "--threads",
+        "2",
+        "--quiet",
+    ]);
+    let mut child = common::master_command(&args, &out)
+        .env("TMPDIR", &tmp)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // A tuning that ignores its run timeout would hang here for as long as its FMU sleeps.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(240);
+    while child.try_wait().unwrap().is_none() {
+        if std::time::Instant::now() > deadline {
+            child.kill().unwrap();
+            let o = child.wait_with_output().unwrap();
+            panic!("{name}: no end after 240 s: {}", text(&o));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let o = child.wait_with_output().unwrap();
     assert!(o.status.success(), "{name}: {}", text(&o));
     let left: Vec<_> = std::fs::read_dir(&tmp)
         .unwrap()
@@ -286,9 +295,17 @@ const THRESHOLD: &str = "threshold = 6.8\nfault_step = 10";
 
 #[test]
 fn isolated_tuning_survives_crashing_candidates() {
-    let crashing = tune("segfault", &format!("fault = 6\n{THRESHOLD}"), "--isolate");
+    let crashing = tune(
+        "segfault",
+        &format!("fault = 6\n{THRESHOLD}"),
+        &["--isolate"],
+    );
     // The same candidates fail cleanly (fmi2Error at the same step) in process.
-    let failing = tune("error", &format!("fault = 1\n{THRESHOLD}"), "--in-process");
+    let failing = tune(
+        "error",
+        &format!("fault = 1\n{THRESHOLD}"),
+        &["--in-process"],
+    );
     let reasons = crashing["failure_reasons"].as_array().unwrap();
     let crashed: u64 = reasons
         .iter()
@@ -313,6 +330,28 @@ fn isolated_tuning_survives_crashing_candidates() {
     assert_eq!(crashing["pareto"], failing["pareto"]);
     assert_eq!(crashing["hypervolume"], failing["hypervolume"]);
     assert!(!crashing["pareto"].as_array().unwrap().is_empty());
+}
+
+/// `--run-timeout` (like `--isolate` and `--in-process`) holds for a tuning too: the candidates
+/// whose runs hang are killed at 2 s and fail, instead of running through their 60 s sleep
+/// (the evaluators were once made before the command's isolation settings were applied).
+#[test]
+fn a_tuning_kills_hanging_runs_at_its_run_timeout() {
+    let start = std::time::Instant::now();
+    let hanging = tune(
+        "sleep",
+        &format!("fault = 4\nsleep_seconds = 60.0\n{THRESHOLD}"),
+        &["--run-timeout", "2"],
+    );
+    let elapsed = start.elapsed().as_secs_f64();
+    let reasons = hanging["failure_reasons"].as_array().unwrap();
+    let timed_out: u64 = reasons
+        .iter()
+        .filter(|r| r["reason"].as_str().unwrap().contains("run timeout of 2 s"))
+        .map(|r| r["count"].as_u64().unwrap())
+        .sum();
+    assert!(timed_out > 0, "no run timed out: {reasons:?}");
+    assert!(elapsed < 50.0, "the tuning took {elapsed} s");
 }
 
 /// A robust tuning's summary says why its runs failed, as the nominal one does (it had no

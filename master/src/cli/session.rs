@@ -213,8 +213,10 @@ pub fn with_pool(
     master::logcapture::install();
     master::logcapture::set_echo(run.system.verbose);
     let config = load_system(&run.system)?;
-    let evaluators = Evaluators::new(config)?;
+    // The isolation settings first: an evaluator decides at its making whether its runs go
+    // to worker processes, and with which run timeout.
     set_isolation(&run.system)?;
+    let evaluators = Evaluators::new(config)?;
     in_pool(run, |common| f(&evaluators, common))
 }
 
