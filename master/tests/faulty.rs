@@ -289,6 +289,17 @@ fn tune(name: &str, parameters: &str, mode: &[&str]) -> serde_json::Value {
     serde_json::from_str(&s).unwrap()
 }
 
+/// The runs of a tuning summary that failed for a reason containing `text`.
+fn failures_of(summary: &serde_json::Value, text: &str) -> u64 {
+    summary["failure_reasons"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|r| r["reason"].as_str().unwrap().contains(text))
+        .map(|r| r["count"].as_u64().unwrap())
+        .sum()
+}
+
 /// From step 10 on, the faulty FMU fires when |tau_1| reaches 6.8 N m: 3 of the 16 candidates
 /// of this tuning (the most aggressive gains) do, the others never.
 const THRESHOLD: &str = "threshold = 6.8\nfault_step = 10";
@@ -307,11 +318,7 @@ fn isolated_tuning_survives_crashing_candidates() {
         &["--in-process"],
     );
     let reasons = crashing["failure_reasons"].as_array().unwrap();
-    let crashed: u64 = reasons
-        .iter()
-        .filter(|r| r["reason"].as_str().unwrap().contains("SIGSEGV"))
-        .map(|r| r["count"].as_u64().unwrap())
-        .sum();
+    let crashed = failures_of(&crashing, "SIGSEGV");
     let evaluations = crashing["evaluations"].as_u64().unwrap();
     assert!(
         crashed > 0 && crashed < evaluations,
@@ -344,13 +351,12 @@ fn a_tuning_kills_hanging_runs_at_its_run_timeout() {
         &["--run-timeout", "2"],
     );
     let elapsed = start.elapsed().as_secs_f64();
-    let reasons = hanging["failure_reasons"].as_array().unwrap();
-    let timed_out: u64 = reasons
-        .iter()
-        .filter(|r| r["reason"].as_str().unwrap().contains("run timeout of 2 s"))
-        .map(|r| r["count"].as_u64().unwrap())
-        .sum();
-    assert!(timed_out > 0, "no run timed out: {reasons:?}");
+    let timed_out = failures_of(&hanging, "run timeout of 2 s");
+    assert!(
+        timed_out > 0,
+        "no run timed out: {:?}",
+        hanging["failure_reasons"]
+    );
     assert!(elapsed < 50.0, "the tuning took {elapsed} s");
 }
 
