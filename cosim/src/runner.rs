@@ -324,6 +324,13 @@ impl System {
         &self.columns
     }
 
+    /// The columns of a run's rows ([`RunResult::columns`]): `time`, then the recorded ones.
+    pub fn run_columns(&self) -> Vec<String> {
+        std::iter::once("time".to_string())
+            .chain(self.columns.iter().cloned())
+            .collect()
+    }
+
     /// Index of a recorded column (0 is `time`).
     pub fn column(&self, name: &str) -> Option<usize> {
         self.columns.iter().position(|c| c == name).map(|i| i + 1)
@@ -630,10 +637,8 @@ impl Runner {
         overrides: &[(ParamHandle, ParamValue)],
         observer: &mut dyn FnMut(usize, &[f64]) -> StepControl,
     ) -> RunResult {
-        let mut columns = vec!["time".to_string()];
-        columns.extend(self.system.columns.iter().cloned());
         let mut result = RunResult {
-            columns,
+            columns: self.system.run_columns(),
             data: Vec::with_capacity(
                 (self.system.config.n_steps() + 1) * (self.system.columns.len() + 1),
             ),

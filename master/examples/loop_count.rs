@@ -1,7 +1,7 @@
 //! Runs the paper's closed loop N times, through the FMUs (`fmi`) or by direct library calls
 //! (`direct`), as a tuning evaluation scores it (`evaluate`: through the FMUs, the objectives'
-//! columns only; `evaluate-stop` with the paper's early stop), or the trajectory's samples alone (`trajectory`), for instruction counts under
-//! callgrind:
+//! columns only; `evaluate-stop` with the paper's early stop), or the trajectory's samples
+//! alone (`trajectory`, `trajectory-joint`), for instruction counts under callgrind:
 //! `valgrind --tool=callgrind target/release/examples/loop_count fmi 3 target/fmu`.
 
 use std::sync::Arc;
@@ -72,7 +72,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             println!("{sum}");
         }
-        other => return Err(format!("{other}: fmi, evaluate, direct or trajectory").into()),
+        other => {
+            return Err(format!(
+                "{other}: fmi, evaluate, evaluate-stop, direct, trajectory or trajectory-joint"
+            )
+            .into());
+        }
     }
     Ok(())
 }

@@ -464,8 +464,7 @@ pub fn worker_main() -> Result<()> {
         }
     };
     write_frame(&mut output, &Reply::Ready, &[]).map_err(pipe)?;
-    let mut columns = vec!["time".to_string()];
-    columns.extend(system.columns().iter().cloned());
+    let columns = system.run_columns();
     while let Some((request, _)) = read_frame::<Request>(&mut input).map_err(pipe)? {
         let Request::Run {
             overrides,
@@ -803,8 +802,7 @@ impl Isolation {
             }
         }
         let exe = std::env::current_exe().map_err(|e| Error::io("the master executable", e))?;
-        let mut columns = vec!["time".to_string()];
-        columns.extend(system.columns().iter().cloned());
+        let columns = system.run_columns();
         Ok(Isolation {
             id: NEXT_ISOLATION.fetch_add(1, Ordering::Relaxed),
             exe,

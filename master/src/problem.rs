@@ -593,8 +593,7 @@ impl Problem {
     /// the configuration [`Problem::prepare`] returned.
     pub fn resolve(&self, system: &System) -> Result<Resolved> {
         let config = system.config();
-        let mut columns = vec!["time".to_string()];
-        columns.extend(system.columns().iter().cloned());
+        let columns = system.run_columns();
         let column_of = |var: &str| -> Result<usize> {
             let name = recorded_column(config, var)
                 .ok_or_else(|| Error::config(&self.origin, format!("\"{var}\" is not recorded")))?;

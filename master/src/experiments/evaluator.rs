@@ -108,7 +108,7 @@ impl Evaluator {
     /// An evaluator of the paper's objectives on `system`, which must record q_i, q_ref_i and
     /// tau_i, stopping a run once its running ITAE passes `early_stop_f1`.
     pub fn new(system: Arc<System>, early_stop_f1: Option<f64>) -> Result<Self> {
-        if ObjectiveColumns::find(&run_columns(&system)).is_none() {
+        if ObjectiveColumns::find(&system.run_columns()).is_none() {
             return Err(Error::config(
                 &system.config().origin.label,
                 "the system must record q_i, q_ref_i and tau_i (i = 1..3)",
@@ -120,7 +120,7 @@ impl Evaluator {
             Some(_) => Arc::clone(&system),
             None => Arc::new(system.recording(&ObjectiveColumns::NAMES)?),
         };
-        let columns = ObjectiveColumns::find(&run_columns(&scoring))
+        let columns = ObjectiveColumns::find(&scoring.run_columns())
             .expect("the scoring system records the objectives' columns");
         let pairs: Vec<(usize, usize)> = (0..3).map(|i| (columns.q[i], columns.q_ref[i])).collect();
         let early_stop = early_stop_f1.map(|limit| StopRule::itae_of_columns(&pairs, limit));
@@ -166,7 +166,7 @@ impl Evaluator {
         } else {
             None
         };
-        let columns = run_columns(&scoring);
+        let columns = scoring.run_columns();
         if let Some(rule) = &early_stop {
             rule.check_columns(columns.len())
                 .map_err(|e| Error::config(&system.config().origin.label, e))?;
@@ -378,13 +378,6 @@ impl Evaluator {
             rows: run.as_ref().map_or(0, RunResult::n_rows),
         }
     }
-}
-
-/// The columns of a run of `system`: `time`, then the recorded ones.
-fn run_columns(system: &System) -> Vec<String> {
-    let mut columns = vec!["time".to_string()];
-    columns.extend(system.columns().iter().cloned());
-    columns
 }
 
 /// The failure of a run that an FMU ended before the stop time: measures of a shorter run are
