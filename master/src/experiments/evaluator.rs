@@ -115,11 +115,7 @@ impl Evaluator {
             ));
         }
         let isolation = isolate::for_system(&system)?;
-        // A worker process runs the system it was given, so isolated runs record everything.
-        let scoring = match isolation {
-            Some(_) => Arc::clone(&system),
-            None => Arc::new(system.recording(&ObjectiveColumns::NAMES)?),
-        };
+        let scoring = scoring_system(&system, &isolation, &ObjectiveColumns::NAMES)?;
         let columns = ObjectiveColumns::find(&scoring.run_columns())
             .expect("the scoring system records the objectives' columns");
         let pairs: Vec<(usize, usize)> = (0..3).map(|i| (columns.q[i], columns.q_ref[i])).collect();
@@ -143,37 +139,27 @@ impl Evaluator {
     /// read (`system` itself runs for [`Evaluator::simulate`]).
     pub fn for_problem(system: Arc<System>, problem: &Problem, early_stop: bool) -> Result<Self> {
         let isolation = isolate::for_system(&system)?;
-        let scoring = match isolation {
-            Some(_) => Arc::clone(&system),
-            None => {
-                let config = system.config();
-                let names = problem
-                    .recorded_variables()
-                    .iter()
-                    .map(|v| {
-                        recorded_column(config, v).ok_or_else(|| {
-                            Error::config(&problem.origin, format!("\"{v}\" is not recorded"))
-                        })
-                    })
-                    .collect::<Result<Vec<_>>>()?;
-                let names: Vec<&str> = names.iter().map(String::as_str).collect();
-                Arc::new(system.recording(&names)?)
-            }
-        };
+        let names = problem
+            .recorded_variables()
+            .iter()
+            .map(|v| {
+                recorded_column(system.config(), v).ok_or_else(|| {
+                    Error::config(&problem.origin, format!("\"{v}\" is not recorded"))
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        let scoring = scoring_system(&system, &isolation, &names)?;
+        // Resolved on the scoring system's own columns, so the stop rule reads none past them.
         let resolved = problem.resolve(&scoring)?;
         let early_stop = if early_stop {
             resolved.stop_rule(problem)
         } else {
             None
         };
-        let columns = scoring.run_columns();
-        if let Some(rule) = &early_stop {
-            rule.check_columns(columns.len())
-                .map_err(|e| Error::config(&system.config().origin.label, e))?;
-        }
         Ok(Evaluator {
             isolation,
-            columns: ObjectiveColumns::find(&columns),
+            columns: ObjectiveColumns::find(&scoring.run_columns()),
             resolved: Some(resolved),
             scoring,
             system,
@@ -378,6 +364,19 @@ impl Evaluator {
             rows: run.as_ref().map_or(0, RunResult::n_rows),
         }
     }
+}
+
+/// The system of an evaluator's scoring runs: `system` recording only `columns`, or `system`
+/// itself when the runs go to worker processes (a worker runs the system it was given).
+fn scoring_system(
+    system: &Arc<System>,
+    isolation: &Option<Isolation>,
+    columns: &[&str],
+) -> Result<Arc<System>> {
+    Ok(match isolation {
+        Some(_) => Arc::clone(system),
+        None => Arc::new(system.recording(columns)?),
+    })
 }
 
 /// The failure of a run that an FMU ended before the stop time: measures of a shorter run are
